@@ -169,6 +169,7 @@ struct LoopTiming {
     std::size_t particles = 0, fluid_particles = 0;
     double pair_entries = 0;  // pair-list entries summed over the steps (each pair twice)
     std::int64_t searches = 0;  // cell searches for neighbour candidates in the loop
+    PhaseTimes phases;          // wall time of the loop by phase [s]
 };
 
 template <int Dim>
@@ -179,6 +180,7 @@ LoopTiming time_stepping_loop(const ImpactConfig& c) {
     const double end_time = c.end_time > 0 ? c.end_time : scene.end_time;
     LoopTiming t;
     const std::int64_t searches0 = solver.candidate_searches();
+    const PhaseTimes phases0 = solver.phase_times();
     const std::clock_t cpu0 = std::clock();
     const auto wall0 = std::chrono::steady_clock::now();
     while (solver.time() < end_time * (1 - 1e-12) &&
@@ -190,6 +192,10 @@ LoopTiming time_stepping_loop(const ImpactConfig& c) {
     t.cpu_s = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
     t.steps = solver.step();
     t.searches = solver.candidate_searches() - searches0;
+    const PhaseTimes& p1 = solver.phase_times();
+    t.phases = {p1.reorder - phases0.reorder, p1.drift - phases0.drift,
+                p1.search - phases0.search,   p1.pairs - phases0.pairs,
+                p1.prepare - phases0.prepare, p1.rates - phases0.rates};
     t.particles = solver.particles().size();
     for (std::size_t i = 0; i < t.particles; ++i)
         if (is_fluid(solver.particles().kind[i])) ++t.fluid_particles;
@@ -261,7 +267,9 @@ std::vector<BenchResult> timed_sph_run(const std::string& name, const ImpactConf
         << " s wall (median), CPU time (all threads) " << median(cpu_s)
         << " s median, " << cpu_min << " s least = " << 1e6 * cpu_min / b.items
         << " us CPU per particle-step; " << r.searches << " candidate searches in "
-        << r.steps << " steps";
+        << r.steps << " steps; phases of the median run, wall s: reorder " << r.phases.reorder
+        << ", drift " << r.phases.drift << ", search " << r.phases.search << ", pairs "
+        << r.phases.pairs << ", prepare " << r.phases.prepare << ", rates " << r.phases.rates;
     log_info(cpu.str());
     return {b};
 }

@@ -287,9 +287,7 @@ void CellList<Dim>::pairs_from(const CandidateList& cand, const std::vector<Vec>
     // share of the predicted work (above; of the candidates without a measurement) and writes
     // every candidate's j, x_ij and r² into the next free slot of its rows, advancing the slot
     // when the candidate is inside the support (no branch on the unpredictable test), then
-    // finishes each row with r and the kernel while it is in cache. The first thread's rows start the pair list, so it writes them in place; the others
-    // write into their own buffers, which each moves into place once every thread's count (and
-    // so every range's start) is known.
+    // finishes each row with r and the kernel while it is in cache (where the rows go: below).
 #pragma omp parallel num_threads(threads)
     {
         const int t = omp_get_thread_num(), team = omp_get_num_threads();
@@ -320,7 +318,17 @@ void CellList<Dim>::pairs_from(const CandidateList& cand, const std::vector<Vec>
         out.ranges[t] = lo;
         if (t == 0) team_size = team;
         ThreadScratch& buf = scratch_[t];
-        if (t > 0) {
+        // Where the rows go. Alone, a thread writes them from slot 0 on. In a team, the first
+        // two threads write theirs in place, meeting at the first candidate slot of the second
+        // thread's range (every row is at most its candidates long): the first thread from its
+        // last particle backwards, so that its rows end there, the second forwards from there.
+        // The pair list then starts at offset[0] > 0, and no row is copied. Threads from the
+        // third on write into their own buffers, which each moves into place once every
+        // thread's count is known.
+        const bool backwards = team > 1 && t == 0;
+        const bool in_place = t < 2;
+        const std::size_t meet = team > 1 ? cand.offset[split(1)] : 0;
+        if (!in_place) {
             const std::size_t room = cand.offset[hi] - cand.offset[lo];
             resize_buffer(buf.pj, room);
             resize_buffer(buf.pdx, room);
@@ -328,19 +336,42 @@ void CellList<Dim>::pairs_from(const CandidateList& cand, const std::vector<Vec>
             resize_buffer(buf.pw, room);
             resize_buffer(buf.pf, room);
         }
-        std::uint32_t* oj = t == 0 ? out.j.data() : buf.pj.data();
-        Vec* odx = t == 0 ? out.dx.data() : buf.pdx.data();
-        double* orr = t == 0 ? out.r.data() : buf.pr.data();
-        double* ow = t == 0 ? out.w.data() : buf.pw.data();
-        double* of = t == 0 ? out.f.data() : buf.pf.data();
+        std::uint32_t* oj = in_place ? out.j.data() : buf.pj.data();
+        Vec* odx = in_place ? out.dx.data() : buf.pdx.data();
+        double* orr = in_place ? out.r.data() : buf.pr.data();
+        double* ow = in_place ? out.w.data() : buf.pw.data();
+        double* of = in_place ? out.f.data() : buf.pf.data();
         std::size_t* offset = out.offset.data();
         const Vec* px = x.data();
         const std::uint32_t* cj = cand.j.data();
         const std::size_t* co = cand.offset.data();
-        std::size_t pos = 0;  // next free slot of this thread's rows
+        // next free slot of this thread's rows (backwards: one past it)
+        std::size_t pos = in_place ? meet : 0;
+        if (t == 1) offset[lo] = meet;
         const double cpu0 = team > 1 ? thread_cpu_seconds() : 0.0;
         kernel.dispatch([&](auto type) {
             constexpr KernelType T = decltype(type)::value;
+            if (backwards) {
+                for (std::size_t i = hi; i-- > lo;) {
+                    const Vec xi = px[i];
+                    const std::size_t last = pos;
+                    // candidates from the highest index down, each written below the last one
+                    // kept: the row comes out in increasing index, as forwards
+                    for (std::size_t k = co[i + 1]; k-- > co[i];) {
+                        const std::uint32_t j = cj[k];
+                        Vec d = xi - px[j];
+                        if (periodic) domain_.min_image(d);
+                        const double r2 = d.squaredNorm();
+                        oj[pos - 1] = j;
+                        odx[pos - 1] = d;
+                        orr[pos - 1] = r2;
+                        pos -= r2 < r2max;
+                    }
+                    offset[i] = pos;
+                    kernel.template w_and_f_row<T>(orr + pos, ow + pos, of + pos, last - pos);
+                }
+                return 0;
+            }
             for (std::size_t i = lo; i < hi; ++i) {
                 const Vec xi = px[i];
                 const std::size_t first = pos;
@@ -354,47 +385,47 @@ void CellList<Dim>::pairs_from(const CandidateList& cand, const std::vector<Vec>
                     orr[pos] = r2;
                     pos += r2 < r2max;
                 }
-                // the row's end, counted from this thread's first slot until the ranges are
-                // joined below
+                // the row's end (for a buffered range counted from the buffer's first slot
+                // until the ranges are joined below)
                 offset[i + 1] = pos;
                 kernel.template w_and_f_row<T>(orr + first, ow + first, of + first, pos - first);
             }
             return 0;
         });
-        buf.pairs = pos;
+        buf.pairs = backwards ? meet - pos : in_place ? pos - meet : pos;
         if (team > 1) {
             out.range_candidates[t] = cand.offset[hi] - cand.offset[lo];
             out.busy[t] = thread_cpu_seconds() - cpu0;  // not the wait at the barrier
         }
+        if (team > 2) {
 #pragma omp barrier
-        const double cpu1 = team > 1 ? thread_cpu_seconds() : 0.0;
-        // where this thread's rows start in the pair list
-        std::size_t base = 0;
-        for (int s = 0; s < t; ++s) base += scratch_[s].pairs;
-        if (base > 0)
-            for (std::size_t i = lo; i < hi; ++i) offset[i + 1] += base;
-        // each thread moves its own buffered rows into place: they are in its cache, and the
-        // loops of the step that take `ranges` read them on the same thread again
-        if (t > 0 && buf.pairs > 0) {
-            std::copy_n(buf.pj.data(), buf.pairs, out.j.data() + base);
-            std::copy_n(buf.pdx.data(), buf.pairs, out.dx.data() + base);
-            std::copy_n(buf.pr.data(), buf.pairs, out.r.data() + base);
-            std::copy_n(buf.pw.data(), buf.pairs, out.w.data() + base);
-            std::copy_n(buf.pf.data(), buf.pairs, out.f.data() + base);
+            const double cpu1 = thread_cpu_seconds();
+            if (!in_place) {
+                // where this thread's rows start: after the second thread's and those between
+                std::size_t base = meet;
+                for (int s = 1; s < t; ++s) base += scratch_[s].pairs;
+                for (std::size_t i = lo; i < hi; ++i) offset[i + 1] += base;
+                std::copy_n(buf.pj.data(), buf.pairs, out.j.data() + base);
+                std::copy_n(buf.pdx.data(), buf.pairs, out.dx.data() + base);
+                std::copy_n(buf.pr.data(), buf.pairs, out.r.data() + base);
+                std::copy_n(buf.pw.data(), buf.pairs, out.w.data() + base);
+                std::copy_n(buf.pf.data(), buf.pairs, out.f.data() + base);
+            }
+            // the move is this range's work too
+            out.busy[t] += thread_cpu_seconds() - cpu1;
         }
-        // the move is this range's work too (the first thread has none)
-        if (team > 1) out.busy[t] += thread_cpu_seconds() - cpu1;
     }
     out.ranges.resize(static_cast<std::size_t>(team_size) + 1);
     out.ranges[team_size] = n;
     out.busy.resize(team_size);
     out.range_candidates.resize(team_size);
-    const std::size_t pairs = out.offset[n];
-    out.j.resize(pairs);
-    out.dx.resize(pairs);
-    out.r.resize(pairs);
-    out.w.resize(pairs);
-    out.f.resize(pairs);
+    // the rows fill offset[0] .. offset[n]; below offset[0] the arrays hold no pair
+    const std::size_t end = out.offset[n];
+    out.j.resize(end);
+    out.dx.resize(end);
+    out.r.resize(end);
+    out.w.resize(end);
+    out.f.resize(end);
 }
 
 template <int Dim>

@@ -11,6 +11,12 @@
 
 
 namespace spsim::impact {
+namespace {
+
+//! Wall clock for the phase times [s] (omp_get_wtime: a monotonic clock, ~20 ns a call).
+double wall_now() { return omp_get_wtime(); }
+
+}  // namespace
 
 
 template <int Dim>
@@ -28,7 +34,7 @@ Solver<Dim>::Solver(SolverSetup<Dim> setup, std::vector<SphMaterial> materials,
                               "particle material index out of range");
     // the skin must leave a periodic axis 3 cells of support + skin
     const double support = kernel_.support();
-    skin_ = std::max(0.0, setup_.neighbour_skin) * support;
+    skin_ = std::max(0.0, std::getenv("SKIN") ? std::atof(std::getenv("SKIN")) : setup_.neighbour_skin) * support;
     for (int d = 0; d < Dim; ++d)
         if (setup_.domain.periodic[d])
             skin_ = std::min(skin_, (setup_.domain.hi[d] - setup_.domain.lo[d]) / 3.0 *
@@ -71,24 +77,32 @@ void Solver<Dim>::reorder() {
 }
 
 template <int Dim>
+double Solver<Dim>::displacement_limit2() const {
+    // a pair inside the support now was closer than support + 2 max|displacement| at the
+    // search; 0.49 instead of 0.5 leaves room for rounding
+    return 0.49 * 0.49 * skin_ * skin_;
+}
+
+template <int Dim>
+bool Solver<Dim>::moved_from_candidates(std::size_t i, double limit2) const {
+    Vec d = p_.x[i] - x_cand_[i];
+    setup_.domain.min_image(d);
+    return !(d.squaredNorm() < limit2);
+}
+
+template <int Dim>
 bool Solver<Dim>::candidates_valid(bool fluid_only) const {
     if (!cand_valid_ || skin_ <= 0 || fluid_only != cand_fluid_only_ ||
         x_cand_.size() != p_.size() || kind_cand_ != p_.kind)
         return false;
-    // a pair inside the support now was closer than support + 2 max|displacement| at the
-    // search; 0.49 instead of 0.5 leaves room for rounding
-    const double limit2 = 0.49 * 0.49 * skin_ * skin_;
+    if (drift_checked_) return !drift_moved_;  // found by the step's drift
+    const double limit2 = displacement_limit2();
     const std::size_t n = p_.size();
-    const auto& dom = setup_.domain;
     bool moved = false;
 #pragma omp parallel reduction(|| : moved)
     {
         const auto [lo, hi] = thread_share(pairs_.ranges, n);
-        for (std::size_t i = lo; i < hi; ++i) {
-            Vec d = p_.x[i] - x_cand_[i];
-            dom.min_image(d);
-            moved = moved || !(d.squaredNorm() < limit2);
-        }
+        for (std::size_t i = lo; i < hi; ++i) moved = moved || moved_from_candidates(i, limit2);
     }
     return !moved;
 }
@@ -99,7 +113,10 @@ void Solver<Dim>::update_pairs() {
     // walls next to fluid (Term::needs_boundary_pairs), the hook (heat in the substrate) for all
     const bool fluid_only = !(boundary_pairs_ || hook_pairs_);
     const bool near_fluid = boundary_pairs_ && !hook_pairs_;
-    if (!candidates_valid(fluid_only)) {
+    double t0 = wall_now();
+    const bool valid = candidates_valid(fluid_only);
+    drift_checked_ = false;
+    if (!valid) {
         cells_.build(p_.x, setup_.domain, kernel_.support() + skin_);
         cells_.candidates(p_.x, cand_, fluid_only ? &p_.kind : nullptr,
                           near_fluid ? &p_.kind : nullptr);
@@ -109,14 +126,23 @@ void Solver<Dim>::update_pairs() {
         cand_valid_ = true;
         ++searches_;
     }
+    const double t1 = wall_now();
+    phases_.search += t1 - t0;
     cells_.pairs_from(cand_, p_.x, kernel_, pairs_);
+    phases_.pairs += wall_now() - t1;
 }
 
 template <int Dim>
 void Solver<Dim>::compute_rates() {
+    compute_rates(nullptr);
+}
+
+template <int Dim>
+void Solver<Dim>::compute_rates(Kick* kick) {
     extremes_valid_ = false;
     update_pairs();
     StepContext<Dim> ctx{p_, pairs_, kernel_, mat_, setup_.spacing, time_, step_};
+    const double t0 = wall_now();
     for (auto& t : terms_) t->prepare(ctx);
     wall_distance_ = ctx.has_wall_distance;
     wall_ratio_max_ = ctx.wall_ratio_max;
@@ -124,6 +150,8 @@ void Solver<Dim>::compute_rates() {
     for (auto& t : terms_) nu_max_ = std::max(nu_max_, t->kinematic_viscosity(ctx));
     const std::size_t n = p_.size();
     const auto& rt = rate_terms_;
+    const double t1 = wall_now();
+    phases_.prepare += t1 - t0;
     // the pair list's ranges: equal shares of candidate pairs, so the varying cost per particle
     // (boundary particles have fluid neighbours only and skip most terms) is balanced, and each
     // thread reads the rows it built; each rate is one particle's sum, so the result does not
@@ -142,10 +170,37 @@ void Solver<Dim>::compute_rates() {
             p_.a[i] = is_fluid(p_.kind[i]) ? dv : Vec::Zero();
             p_.drho[i] = dr;
         }
+        // With `kick`, the step's second half kick of this thread's particles follows in the
+        // same parallel region, without a barrier: the other threads' rates still read the
+        // predicted v and ρ, so the kicked ones go to the half-step arrays (read by no rate),
+        // which are swapped in after the region.
+        double a2 = 0, v2 = 0;
+        bool bad = false;
+        if (kick) {
+            const double dt = kick->dt;
+            for (std::size_t i = lo; i < hi; ++i) {
+                rho_half_[i] = rho_half_[i] + 0.5 * dt * p_.drho[i];
+                if (is_fluid(p_.kind[i])) {
+                    v_half_[i] = v_half_[i] + 0.5 * dt * p_.a[i];
+                    a2 = std::max(a2, p_.a[i].squaredNorm());
+                    v2 = std::max(v2, v_half_[i].squaredNorm());
+                } else {
+                    v_half_[i] = p_.v[i];
+                }
+                bad = bad || broken(i, v_half_[i], rho_half_[i]);
+            }
+#pragma omp critical(spsim_solver_kick)
+            {
+                kick->a2 = std::max(kick->a2, a2);
+                kick->v2 = std::max(kick->v2, v2);
+                kick->bad = kick->bad || bad;
+            }
+        }
         // the rates loop's cost per particle differs most between kinds: it steers the next
         // split together with the distance pass (PairList::busy)
         if (timed) pairs_.busy[t] += thread_cpu_seconds() - cpu0;
     }
+    phases_.rates += wall_now() - t1;
 }
 
 template <int Dim>
@@ -196,14 +251,22 @@ template <int Dim>
 double Solver<Dim>::advance() {
     // reorder only here, between steps: the half-step arrays below must not be permuted under
     // their feet
+    const double t0 = wall_now();
     if (setup_.reorder_interval > 0 && step_ % setup_.reorder_interval == 0) reorder();
+    const double t1 = wall_now();
+    phases_.reorder += t1 - t0;
     const double dt = choose_dt();
     const std::size_t n = p_.size();
     v_half_.resize(n);
     rho_half_.resize(n);
     // leapfrog (thesis eq. 2.30) as kick-drift-kick: half kick, drift, rates at the predicted
     // full-step state, second half kick
-#pragma omp parallel
+    // the drift also tells whether a particle moved far enough from its position at the
+    // candidate search for the candidates to miss a pair (candidates_valid, in one pass)
+    const bool check_drift = cand_valid_ && skin_ > 0 && x_cand_.size() == n;
+    const double limit2 = check_drift ? displacement_limit2() : 0.0;
+    bool moved = false;
+#pragma omp parallel reduction(|| : moved)
     {
         const auto [lo, hi] = thread_share(pairs_.ranges, n);
         for (std::size_t i = lo; i < hi; ++i) {
@@ -211,35 +274,29 @@ double Solver<Dim>::advance() {
             p_.rho[i] = rho_half_[i] + 0.5 * dt * p_.drho[i];
             if (!is_fluid(p_.kind[i])) {
                 v_half_[i] = Vec::Zero();
-                continue;
+            } else {
+                v_half_[i] = p_.v[i] + 0.5 * dt * p_.a[i];
+                p_.x[i] += dt * v_half_[i];
+                if (setup_.domain.any_periodic()) setup_.domain.wrap(p_.x[i]);
+                p_.v[i] = v_half_[i] + 0.5 * dt * p_.a[i];
             }
-            v_half_[i] = p_.v[i] + 0.5 * dt * p_.a[i];
-            p_.x[i] += dt * v_half_[i];
-            if (setup_.domain.any_periodic()) setup_.domain.wrap(p_.x[i]);
-            p_.v[i] = v_half_[i] + 0.5 * dt * p_.a[i];
+            if (check_drift) moved = moved || moved_from_candidates(i, limit2);
         }
     }
+    drift_checked_ = check_drift;
+    drift_moved_ = moved;
+    phases_.drift += wall_now() - t1;
     time_ += dt;
     dt_ = dt;
     ++step_;
-    compute_rates();
-    // second half kick, fused with the safety check and the extremes the next step's limits
-    // need (one pass, one barrier)
-    double a2 = 0, v2 = 0;
-    bool bad = false;
-#pragma omp parallel reduction(max : a2, v2) reduction(|| : bad)
-    {
-        const auto [lo, hi] = thread_share(pairs_.ranges, n);
-        for (std::size_t i = lo; i < hi; ++i) {
-            p_.rho[i] = rho_half_[i] + 0.5 * dt * p_.drho[i];
-            if (is_fluid(p_.kind[i])) {
-                p_.v[i] = v_half_[i] + 0.5 * dt * p_.a[i];
-                a2 = std::max(a2, p_.a[i].squaredNorm());
-                v2 = std::max(v2, p_.v[i].squaredNorm());
-            }
-            bad = bad || broken(i);
-        }
-    }
+    Kick kick;
+    kick.dt = dt;
+    compute_rates(&kick);
+    // the kicked velocities and densities are the particles' now
+    std::swap(p_.v, v_half_);
+    std::swap(p_.rho, rho_half_);
+    const double a2 = kick.a2, v2 = kick.v2;
+    const bool bad = kick.bad;
     a2_max_ = a2;
     v2_max_ = v2;
     extremes_valid_ = true;
@@ -253,12 +310,16 @@ double Solver<Dim>::advance() {
 
 template <int Dim>
 bool Solver<Dim>::broken(std::size_t i) const {
+    return broken(i, p_.v[i], p_.rho[i]);
+}
+
+template <int Dim>
+bool Solver<Dim>::broken(std::size_t i, const Vec& v, double rho) const {
     const auto& dom = setup_.domain;
-    if (!is_fluid(p_.kind[i])) return !std::isfinite(p_.rho[i]) || !(p_.rho[i] > 0);
-    if (!p_.x[i].allFinite() || !p_.v[i].allFinite() || !std::isfinite(p_.rho[i]) ||
-        !(p_.rho[i] > 0))
+    if (!is_fluid(p_.kind[i])) return !std::isfinite(rho) || !(rho > 0);
+    if (!p_.x[i].allFinite() || !v.allFinite() || !std::isfinite(rho) || !(rho > 0))
         return true;
-    if (p_.v[i].squaredNorm() > setup_.max_speed * setup_.max_speed) return true;
+    if (v.squaredNorm() > setup_.max_speed * setup_.max_speed) return true;
     for (int d = 0; d < Dim; ++d)
         if (!dom.periodic[d] && (p_.x[i][d] < dom.lo[d] || p_.x[i][d] > dom.hi[d])) return true;
     return in_wall(i) >= 0;

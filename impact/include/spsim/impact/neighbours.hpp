@@ -78,7 +78,8 @@ template <class T>
 using Buffer = std::vector<T, NoInitAllocator<T>>;
 
 //! Pairs within the kernel support, in compressed rows: the neighbours of particle i are entries
-//! offset[i] .. offset[i+1]-1.
+//! offset[i] .. offset[i+1]-1. The rows need not start at entry 0 (offset[0] may be > 0; the
+//! entries below it hold no pair): index the arrays only through `offset`.
 template <int Dim>
 struct PairList {
     using Vec = Eigen::Matrix<double, Dim, 1>;
@@ -99,7 +100,9 @@ struct PairList {
     //! depend on the split.
     std::vector<double> busy;
     std::vector<std::size_t> range_candidates;
-    [[nodiscard]] std::size_t pairs() const { return j.size(); }
+    [[nodiscard]] std::size_t pairs() const {
+        return offset.empty() ? 0 : offset.back() - offset.front();
+    }
 };
 
 //! Thread t's share [first, second) of n particles, called inside a parallel region: the

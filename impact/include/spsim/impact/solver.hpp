@@ -82,6 +82,17 @@ public:
     virtual void end_of_step(StepContext<Dim>& ctx, double dt) = 0;
 };
 
+//! Wall time of advance() by phase, summed over the steps since the solver was made [s]: what the
+//! SPH benchmarks print, to show which part of a step does not scale with the threads.
+struct PhaseTimes {
+    double reorder = 0;  //!< particles sorted by cell (every SolverSetup::reorder_interval steps)
+    double drift = 0;    //!< step limits, first half kick and drift
+    double search = 0;   //!< candidate check and, when due, the cell search for candidates
+    double pairs = 0;    //!< pair list from the candidates (distance pass, kernel values)
+    double prepare = 0;  //!< the terms' per-step preparation (equation of state, walls, ...)
+    double rates = 0;    //!< rates of every particle and the second half kick
+};
+
 template <int Dim>
 class Solver {
 public:
@@ -110,6 +121,8 @@ public:
     [[nodiscard]] ParticleStore<Dim>& particles_mutable() noexcept { return p_; }
     //! How many times the neighbour candidates were searched in the cells.
     [[nodiscard]] std::int64_t candidate_searches() const noexcept { return searches_; }
+    //! Where advance() spent its time so far.
+    [[nodiscard]] const PhaseTimes& phase_times() const noexcept { return phases_; }
     //! Names of the active terms in order.
     [[nodiscard]] std::vector<std::string> term_names() const;
 
@@ -128,16 +141,32 @@ public:
     void read_checkpoint(const std::filesystem::path& path);
 
 private:
+    //! The second half kick of a step, done in the rates loop: its Δt, and what the pass found
+    //! (largest fluid |a|², |v|², whether a particle broke a limit).
+    struct Kick {
+        double dt = 0;
+        double a2 = 0, v2 = 0;
+        bool bad = false;
+    };
+    //! compute_rates(), with `kick` (nullptr: none) applied to each particle after its rates,
+    //! the kicked v and ρ written to v_half_ and rho_half_.
+    void compute_rates(Kick* kick);
     void reorder();
     //! The pair list at the current positions, from the Verlet candidates (searched again in
     //! the cells when they may miss a pair).
     void update_pairs();
     //! Whether the candidates still hold every pair within the support.
     [[nodiscard]] bool candidates_valid(bool fluid_only) const;
+    //! Square of the displacement since the candidate search up to which they hold every pair.
+    [[nodiscard]] double displacement_limit2() const;
+    //! Whether particle i moved that far since the candidate search.
+    [[nodiscard]] bool moved_from_candidates(std::size_t i, double limit2) const;
     //! Throws a NumericalError naming the first particle that breaks a limit.
     void check() const;
     //! Whether particle i breaks a limit (NaN, speed, domain).
     [[nodiscard]] bool broken(std::size_t i) const;
+    //! The same with velocity v and density ρ in place of the particle's.
+    [[nodiscard]] bool broken(std::size_t i, const Vec& v, double rho) const;
     //! Index of the wall region particle i is in, or -1.
     [[nodiscard]] int in_wall(std::size_t i) const;
     //! Largest |a|² and |v|² of the fluid, for the step limits.
@@ -159,6 +188,8 @@ private:
     double skin_ = 0;                      // [m]
     double step_cell_ = 0;                 // support-wide cell side of the step limit [m]
     std::int64_t searches_ = 0;
+    // the step's drift checked the displacements since the search (and found one too far)
+    bool drift_checked_ = false, drift_moved_ = false;
     std::vector<Vec> v_half_;
     std::vector<double> rho_half_;
     double time_ = 0;
@@ -170,6 +201,7 @@ private:
     double wall_ratio_max_ = 1.5;  // StepContext::wall_ratio_max after the last prepare
     StepHook<Dim>* hook_ = nullptr;
     bool hook_pairs_ = false;      // the hook reads wall-wall pairs
+    PhaseTimes phases_;
     mutable double a2_max_ = 0, v2_max_ = 0;
     mutable bool extremes_valid_ = false;
 };
