@@ -185,26 +185,31 @@ TEST(ImpactSafety, NaNAndLeavingTheDomainAreNumericalErrors) {
 
 TEST(ImpactSolver, OneAndTwoThreadsGiveIdenticalResults) {
     // gather form: every particle's rates are summed by one thread in a fixed order, so the
-    // result must not depend on the thread count (a data race would show here)
+    // result must not depend on the thread count (a data race would show here). 3 and 4
+    // threads too: the pair list's third and later threads buffer their rows and move them
+    // into place, the first two write theirs in place (CellList::pairs_from).
     ImpactConfig c = small_dam_break();
     c.max_steps = 60;
     c.checkpoint_interval = 60;
-    const auto d1 = temp_dir("t1"), d2 = temp_dir("t2");
     const int saved = omp_get_max_threads();
+    const auto d1 = temp_dir("t1");
     omp_set_num_threads(1);
     run_impact(c, 1, d1);
-    omp_set_num_threads(2);
-    run_impact(c, 1, d2);
-    omp_set_num_threads(saved);
     const auto a = h5::File::open(d1 / "checkpoint.h5");
-    const auto b = h5::File::open(d2 / "checkpoint.h5");
-    for (const char* f : {"position", "velocity", "density"}) {
-        const auto va = a.root().group("particles").read_doubles(f);
-        const auto vb = b.root().group("particles").read_doubles(f);
-        EXPECT_EQ(va, vb) << f;
+    for (const int threads : {2, 3, 4}) {
+        const auto d2 = temp_dir("t" + std::to_string(threads));
+        omp_set_num_threads(threads);
+        run_impact(c, 1, d2);
+        const auto b = h5::File::open(d2 / "checkpoint.h5");
+        for (const char* f : {"position", "velocity", "density"}) {
+            const auto va = a.root().group("particles").read_doubles(f);
+            const auto vb = b.root().group("particles").read_doubles(f);
+            EXPECT_EQ(va, vb) << f << ", " << threads << " threads";
+        }
+        fs::remove_all(d2);
     }
+    omp_set_num_threads(saved);
     fs::remove_all(d1);
-    fs::remove_all(d2);
 }
 
 TEST(ImpactSolver, DropImpact2DStaysInsideWithExactMass) {
