@@ -43,6 +43,53 @@ double thread_cpu_seconds() {
     return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+std::vector<std::size_t> LoadSplit::next(const std::size_t* prefix, std::size_t n, int team) {
+    // Where the last split's threads spent their time: cost per unit of weight of each old
+    // range (particles of one kind and place cost alike from one step to the next; walls with
+    // few terms cost less per pair than fluid). Without a measurement for this team, equal
+    // shares of the weight.
+    const auto T = static_cast<std::size_t>(team);
+    std::vector<double> density, cost;  // per old range: cost per unit weight, and in all
+    double cost_total = 0;
+    if (ranges.size() == T + 1 && ranges.back() == n && busy.size() == T && weight.size() == T) {
+        for (std::size_t t = 0; t < T; ++t)
+            density.push_back(busy[t] / static_cast<double>(std::max<std::size_t>(1, weight[t])));
+        if (!(*std::min_element(density.begin(), density.end()) > 0)) density.clear();
+        for (std::size_t t = 0; t < density.size(); ++t) {
+            cost.push_back(density[t] * static_cast<double>(prefix[ranges[t + 1]] - prefix[ranges[t]]));
+            cost_total += cost.back();
+        }
+    }
+    const std::size_t base = prefix[0], total = prefix[n] - prefix[0];
+    std::vector<std::size_t> out(T + 1, n);
+    out[0] = 0;
+    for (std::size_t k = 1; k < T; ++k) {
+        std::size_t target = base + total / T * k + total % T * k / T;
+        if (!density.empty()) {
+            // the weight at which the predicted cost reaches k/team of the total (cost linear
+            // in the weight within each old range), moved half way from the old bound so that
+            // one noisy measurement cannot swing it
+            double left = cost_total * static_cast<double>(k) / static_cast<double>(T);
+            std::size_t want = prefix[n];
+            for (std::size_t s = 0; s < T; ++s) {
+                if (left <= cost[s]) {
+                    want = prefix[ranges[s]] + static_cast<std::size_t>(left / density[s]);
+                    break;
+                }
+                left -= cost[s];
+            }
+            target = (prefix[ranges[k]] + std::min(want, prefix[n])) / 2;
+        }
+        out[k] = static_cast<std::size_t>(std::lower_bound(prefix, prefix + n, target) - prefix);
+        out[k] = std::max(out[k], out[k - 1]);
+    }
+    ranges = out;
+    busy.assign(T, 0.0);
+    weight.assign(T, 0);
+    for (std::size_t t = 0; t < T; ++t) weight[t] = prefix[out[t + 1]] - prefix[out[t]];
+    return out;
+}
+
 template <int Dim>
 void CellList<Dim>::build(const std::vector<Vec>& x, const Domain<Dim>& domain, double radius) {
     domain_ = domain;
@@ -258,30 +305,8 @@ void CellList<Dim>::pairs_from(const CandidateList& cand, const std::vector<Vec>
     resize_buffer(out.f, total);
     const int threads = omp_get_max_threads();
     if (static_cast<int>(scratch_.size()) < threads) scratch_.resize(threads);
-    // Where the last split's threads spent their time: cost per candidate pair of each old
-    // range (particles of one kind and place cost alike from one step to the next; walls with
-    // few terms cost less per candidate than fluid). Without a measurement for this team,
-    // equal shares of candidates.
-    std::vector<double> density, cost;  // per old range: cost per candidate, and in all
-    std::vector<std::size_t> old_ranges;
-    double cost_total = 0;
-    if (out.ranges.size() == static_cast<std::size_t>(threads) + 1 && out.ranges.back() == n &&
-        out.busy.size() == static_cast<std::size_t>(threads) &&
-        out.range_candidates.size() == static_cast<std::size_t>(threads)) {
-        old_ranges = out.ranges;
-        density.resize(threads);
-        for (int t = 0; t < threads; ++t)
-            density[t] = out.busy[t] / static_cast<double>(std::max<std::size_t>(1, out.range_candidates[t]));
-        if (!(*std::min_element(density.begin(), density.end()) > 0)) density.clear();
-        for (std::size_t t = 0; t < density.size(); ++t) {
-            cost.push_back(density[t] * static_cast<double>(cand.offset[old_ranges[t + 1]] -
-                                                            cand.offset[old_ranges[t]]));
-            cost_total += cost.back();
-        }
-    }
-    out.ranges.assign(static_cast<std::size_t>(threads) + 1, n);
-    out.busy.assign(threads, 0.0);
-    out.range_candidates.assign(threads, 0);
+    // the distance pass's own split: equal shares of its measured cost (LoadSplit)
+    const std::vector<std::size_t> split = out.build.next(cand.offset.data(), n, threads);
     int team_size = 1;
     // One distance pass. Each thread takes a contiguous range of particles holding an equal
     // share of the predicted work (above; of the candidates without a measurement) and writes
@@ -291,31 +316,10 @@ void CellList<Dim>::pairs_from(const CandidateList& cand, const std::vector<Vec>
 #pragma omp parallel num_threads(threads)
     {
         const int t = omp_get_thread_num(), team = omp_get_num_threads();
-        auto split = [&](int k) -> std::size_t {
-            if (k >= team) return n;
-            if (k == 0) return 0;
-            std::size_t target = total / team * k + total % team * k / team;
-            if (!density.empty() && team == threads) {
-                // the candidate index at which the predicted cost reaches k/team of the total
-                // (cost linear in the candidates within each old range), moved half way from
-                // the old bound so that one noisy measurement cannot swing it
-                double left = cost_total * k / team;
-                std::size_t want = total;
-                for (int s = 0; s < team; ++s) {
-                    if (left <= cost[s]) {
-                        want = cand.offset[old_ranges[s]] + static_cast<std::size_t>(left / density[s]);
-                        break;
-                    }
-                    left -= cost[s];
-                }
-                target = std::min(total, (cand.offset[old_ranges[k]] + std::min(want, total)) / 2);
-            }
-            return static_cast<std::size_t>(
-                std::lower_bound(cand.offset.begin(), cand.offset.end() - 1, target) -
-                cand.offset.begin());
-        };
-        const std::size_t lo = split(t), hi = split(t + 1);
-        out.ranges[t] = lo;
+        // a smaller team than asked for (nested): the even split of split_even
+        const bool planned = team == threads;
+        const std::size_t lo = planned ? split[t] : n * t / team;
+        const std::size_t hi = planned ? split[t + 1] : n * (t + 1) / team;
         if (t == 0) team_size = team;
         ThreadScratch& buf = scratch_[t];
         // Where the rows go. Alone, a thread writes them from slot 0 on. In a team, the first
@@ -327,7 +331,7 @@ void CellList<Dim>::pairs_from(const CandidateList& cand, const std::vector<Vec>
         // thread's count is known.
         const bool backwards = team > 1 && t == 0;
         const bool in_place = t < 2;
-        const std::size_t meet = team > 1 ? cand.offset[split(1)] : 0;
+        const std::size_t meet = team > 1 ? cand.offset[planned ? split[1] : n / team] : 0;
         if (!in_place) {
             const std::size_t room = cand.offset[hi] - cand.offset[lo];
             resize_buffer(buf.pj, room);
@@ -393,10 +397,8 @@ void CellList<Dim>::pairs_from(const CandidateList& cand, const std::vector<Vec>
             return 0;
         });
         buf.pairs = backwards ? meet - pos : in_place ? pos - meet : pos;
-        if (team > 1) {
-            out.range_candidates[t] = cand.offset[hi] - cand.offset[lo];
-            out.busy[t] = thread_cpu_seconds() - cpu0;  // not the wait at the barrier
-        }
+        if (planned && team > 1)
+            out.build.busy[t] = thread_cpu_seconds() - cpu0;  // not the wait at the barrier
         if (team > 2) {
 #pragma omp barrier
             const double cpu1 = thread_cpu_seconds();
@@ -412,13 +414,10 @@ void CellList<Dim>::pairs_from(const CandidateList& cand, const std::vector<Vec>
                 std::copy_n(buf.pf.data(), buf.pairs, out.f.data() + base);
             }
             // the move is this range's work too
-            out.busy[t] += thread_cpu_seconds() - cpu1;
+            if (planned) out.build.busy[t] += thread_cpu_seconds() - cpu1;
         }
     }
-    out.ranges.resize(static_cast<std::size_t>(team_size) + 1);
-    out.ranges[team_size] = n;
-    out.busy.resize(team_size);
-    out.range_candidates.resize(team_size);
+    if (team_size != threads) out.build = LoadSplit{};  // no measurement for this team
     // the rows fill offset[0] .. offset[n]; below offset[0] the arrays hold no pair
     const std::size_t end = out.offset[n];
     out.j.resize(end);

@@ -129,6 +129,9 @@ void Solver<Dim>::update_pairs() {
     const double t1 = wall_now();
     phases_.search += t1 - t0;
     cells_.pairs_from(cand_, p_.x, kernel_, pairs_);
+    // the particle loops' own split: equal shares of the rates region's measured cost, with
+    // the rows' pairs as weight
+    pairs_.ranges = loop_split_.next(pairs_.offset.data(), p_.size(), omp_get_max_threads());
     phases_.pairs += wall_now() - t1;
 }
 
@@ -152,16 +155,17 @@ void Solver<Dim>::compute_rates(Kick* kick) {
     const auto& rt = rate_terms_;
     const double t1 = wall_now();
     phases_.prepare += t1 - t0;
-    // the pair list's ranges: equal shares of candidate pairs, so the varying cost per particle
-    // (boundary particles have fluid neighbours only and skip most terms) is balanced, and each
-    // thread reads the rows it built; each rate is one particle's sum, so the result does not
-    // depend on the split
+    // the loops' ranges (PairList::ranges): equal shares of this region's cost as last
+    // measured, so the varying cost per particle (boundary particles have fluid neighbours
+    // only and skip most terms) is balanced; each rate is one particle's sum, so the result
+    // does not depend on the split
 #pragma omp parallel
     {
         const auto [lo, hi] = thread_share(pairs_.ranges, n);
         const int t = omp_get_thread_num();
-        const bool timed = pairs_.busy.size() == static_cast<std::size_t>(omp_get_num_threads()) &&
-                           omp_get_num_threads() > 1;
+        const bool timed =
+            loop_split_.busy.size() == static_cast<std::size_t>(omp_get_num_threads()) &&
+            omp_get_num_threads() > 1;
         const double cpu0 = timed ? thread_cpu_seconds() : 0.0;
         for (std::size_t i = lo; i < hi; ++i) {
             Vec dv = Vec::Zero();
@@ -197,8 +201,8 @@ void Solver<Dim>::compute_rates(Kick* kick) {
             }
         }
         // the rates loop's cost per particle differs most between kinds: it steers the next
-        // split together with the distance pass (PairList::busy)
-        if (timed) pairs_.busy[t] += thread_cpu_seconds() - cpu0;
+        // split (not the wait below)
+        if (timed) loop_split_.busy[t] += thread_cpu_seconds() - cpu0;
     }
     phases_.rates += wall_now() - t1;
 }

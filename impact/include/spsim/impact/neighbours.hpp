@@ -77,6 +77,19 @@ struct NoInitAllocator : std::allocator<T> {
 template <class T>
 using Buffer = std::vector<T, NoInitAllocator<T>>;
 
+//! Load balance of a loop over particles split into contiguous ranges, one a thread: the bounds
+//! of the last split, the CPU seconds each thread spent on its range since (the caller adds
+//! them to `busy`), and each range's weight then (e.g. its candidate pairs). `next` returns the
+//! bounds that give each thread an equal share of the work these predict, moved half way from
+//! the old bounds, with the weights' prefix sums `prefix` (n + 1 entries, non-decreasing; equal
+//! shares of the weight without a measurement for this team), and starts a new measurement.
+struct LoadSplit {
+    std::vector<std::size_t> ranges;
+    std::vector<double> busy;
+    std::vector<std::size_t> weight;
+    std::vector<std::size_t> next(const std::size_t* prefix, std::size_t n, int team);
+};
+
 //! Pairs within the kernel support, in compressed rows: the neighbours of particle i are entries
 //! offset[i] .. offset[i+1]-1. The rows need not start at entry 0 (offset[0] may be > 0; the
 //! entries below it hold no pair): index the arrays only through `offset`.
@@ -89,17 +102,13 @@ struct PairList {
     Buffer<double> r;            //!< |x_ij| [m]
     Buffer<double> w;            //!< W(r) [1/m^Dim]
     Buffer<double> f;            //!< (dW/dr)/r, so that ∇_i W_ij = dx · f [1/m^(Dim+2)]
-    //! The particle ranges the threads built their rows for (team + 1 bounds, thread t had
-    //! [ranges[t], ranges[t + 1])): loops over particles that take the same ranges keep each
-    //! thread on the particles whose data is already in its core's cache.
+    //! The particle ranges of the loops over particles that take them (thread_share; team + 1
+    //! bounds, thread t has [ranges[t], ranges[t + 1])), set by the solver: each thread then
+    //! works on the particles whose data it wrote in the previous loop.
     std::vector<std::size_t> ranges;
-    //! Load balance: CPU seconds each thread spent on its range in the loops that report it
-    //! (the distance pass here, the solver's rates loop) since `ranges` were chosen, and the
-    //! candidate pairs each range held then. The next split gives each thread an equal share of
-    //! the work these predict (see CellList::pairs_from); the rows, and so every result, do not
-    //! depend on the split.
-    std::vector<double> busy;
-    std::vector<std::size_t> range_candidates;
+    //! The split of the distance pass that builds the rows (CellList::pairs_from), balanced on
+    //! its own measured cost; the rows, and so every result, do not depend on it.
+    LoadSplit build;
     [[nodiscard]] std::size_t pairs() const {
         return offset.empty() ? 0 : offset.back() - offset.front();
     }
