@@ -149,16 +149,14 @@ void Solver<Dim>::compute_rates(Kick* kick) {
     for (auto& t : terms_) t->prepare(ctx);
     wall_distance_ = ctx.has_wall_distance;
     wall_ratio_max_ = ctx.wall_ratio_max;
-    nu_max_ = 0;
-    for (auto& t : terms_) nu_max_ = std::max(nu_max_, t->kinematic_viscosity(ctx));
     const std::size_t n = p_.size();
     const auto& rt = rate_terms_;
-    const double t1 = wall_now();
-    phases_.prepare += t1 - t0;
-    // the loops' ranges (PairList::ranges): equal shares of this region's cost as last
-    // measured, so the varying cost per particle (boundary particles have fluid neighbours
-    // only and skip most terms) is balanced; each rate is one particle's sum, so the result
-    // does not depend on the split
+    // One parallel region: the terms' per-particle preparation (Term::prepare_range), then the
+    // rates. The loops' ranges (PairList::ranges) hold equal shares of the region's cost as last
+    // measured, so the varying cost per particle (boundary particles have fluid neighbours only
+    // and skip most terms) is balanced; each rate is one particle's sum, so the result does not
+    // depend on the split.
+    double prepared = 0;  // wall time at the end of the preparation (thread 0)
 #pragma omp parallel
     {
         const auto [lo, hi] = thread_share(pairs_.ranges, n);
@@ -166,7 +164,19 @@ void Solver<Dim>::compute_rates(Kick* kick) {
         const bool timed =
             loop_split_.busy.size() == static_cast<std::size_t>(omp_get_num_threads()) &&
             omp_get_num_threads() > 1;
-        const double cpu0 = timed ? thread_cpu_seconds() : 0.0;
+        double cpu0 = timed ? thread_cpu_seconds() : 0.0;
+        // the CPU time of this thread's range, not the waits at the barriers
+        auto barrier = [&] {
+            if (timed) loop_split_.busy[t] += thread_cpu_seconds() - cpu0;
+#pragma omp barrier
+            if (timed) cpu0 = thread_cpu_seconds();
+        };
+        for (auto& term : terms_) {
+            if (term->prepare_reads_others()) barrier();
+            term->prepare_range(ctx, lo, hi);
+        }
+        barrier();  // the rates read the prepared state of every particle
+        if (t == 0) prepared = wall_now();
         for (std::size_t i = lo; i < hi; ++i) {
             Vec dv = Vec::Zero();
             double dr = 0;
@@ -201,10 +211,14 @@ void Solver<Dim>::compute_rates(Kick* kick) {
             }
         }
         // the rates loop's cost per particle differs most between kinds: it steers the next
-        // split (not the wait below)
+        // split
         if (timed) loop_split_.busy[t] += thread_cpu_seconds() - cpu0;
     }
-    phases_.rates += wall_now() - t1;
+    phases_.prepare += prepared - t0;
+    phases_.rates += wall_now() - prepared;
+    // the viscous step limit reads what the preparation set (e.g. the mushy-zone viscosity)
+    nu_max_ = 0;
+    for (auto& term : terms_) nu_max_ = std::max(nu_max_, term->kinematic_viscosity(ctx));
 }
 
 template <int Dim>

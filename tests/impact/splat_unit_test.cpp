@@ -563,6 +563,7 @@ TEST(SplatMushy, OptionPutsTheLawsTermInPlaceOfTheViscosityWithTheDataFilesParam
         EXPECT_NEAR(t->kinematic_viscosity(ctx), ratio * 2e-3 / 1000, 1e-15);
         lat.p.add_scalar("liquid_fraction", "1", 1.0);
         t->prepare(ctx);
+        t->prepare_range(ctx, 0, lat.p.size());
         EXPECT_NEAR(t->kinematic_viscosity(ctx), 2e-3 / 1000, 1e-18);
     }
     // the resolved model is recorded, so a library entry of another law or other parameters

@@ -23,28 +23,25 @@ public:
     // χ of a wall particle counts its wall neighbours (eq. 2.22)
     [[nodiscard]] bool needs_boundary_pairs() const override { return true; }
     void prepare(StepContext<Dim>& ctx) override {
+        ctx.has_wall_distance = true;
+        ctx.wall_ratio_max = beta_max_;
+    }
+    void prepare_range(const StepContext<Dim>& ctx, std::size_t lo, std::size_t hi) override {
         auto& P = ctx.particles;
         const auto& L = ctx.pairs;
         const double w0 = ctx.kernel.w(0.0);
         const double h = ctx.kernel.h();
-        const std::size_t n = P.size();
-#pragma omp parallel
-        {
-            const auto [lo, hi] = thread_share(ctx.pairs.ranges, n);
-            for (std::size_t i = lo; i < hi; ++i) {
-                const bool fi = is_fluid(P.kind[i]);
-                double same = w0, all = w0;  // eq. 2.22, 2.23 (self included)
-                for (std::size_t k = L.offset[i]; k < L.offset[i + 1]; ++k) {
-                    all += L.w[k];
-                    if (is_fluid(P.kind[L.j[k]]) == fi) same += L.w[k];
-                }
-                const double chi = same / all;
-                P.chi[i] = chi;
-                P.zeta[i] = std::max(0.0, k_ * h / 0.5 * (chi - 0.5));  // eq. 2.24
+        for (std::size_t i = lo; i < hi; ++i) {
+            const bool fi = is_fluid(P.kind[i]);
+            double same = w0, all = w0;  // eq. 2.22, 2.23 (self included)
+            for (std::size_t k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+                all += L.w[k];
+                if (is_fluid(P.kind[L.j[k]]) == fi) same += L.w[k];
             }
+            const double chi = same / all;
+            P.chi[i] = chi;
+            P.zeta[i] = std::max(0.0, k_ * h / 0.5 * (chi - 0.5));  // eq. 2.24
         }
-        ctx.has_wall_distance = true;
-        ctx.wall_ratio_max = beta_max_;
     }
 
 private:

@@ -14,15 +14,10 @@ public:
     [[nodiscard]] std::string name() const override { return "pressure"; }
     //! p/ρ² of every particle, once per step (the pressures are final: the equation of state
     //! and the wall pressure terms prepare before this one)
-    void prepare(StepContext<Dim>& ctx) override {
+    void prepare(StepContext<Dim>& ctx) override { q_.resize(ctx.particles.size()); }
+    void prepare_range(const StepContext<Dim>& ctx, std::size_t lo, std::size_t hi) override {
         const auto& P = ctx.particles;
-        const std::size_t n = P.size();
-        q_.resize(n);
-#pragma omp parallel
-        {
-            const auto [lo, hi] = thread_share(ctx.pairs.ranges, n);
-            for (std::size_t i = lo; i < hi; ++i) q_[i] = P.p[i] / (P.rho[i] * P.rho[i]);
-        }
+        for (std::size_t i = lo; i < hi; ++i) q_[i] = P.p[i] / (P.rho[i] * P.rho[i]);
     }
     void accumulate(const StepContext<Dim>& ctx, std::size_t i, Vec& dv,
                     double& drho) const override {

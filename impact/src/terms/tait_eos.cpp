@@ -16,27 +16,22 @@ public:
     explicit TaitEos(const TermSettings&) {}
     [[nodiscard]] std::string name() const override { return "tait_eos"; }
     [[nodiscard]] bool adds_rates() const override { return false; }
-    void prepare(StepContext<Dim>& ctx) override {
+    void prepare_range(const StepContext<Dim>& ctx, std::size_t lo, std::size_t hi) override {
         auto& P = ctx.particles;
-        const std::size_t n = P.size();
-#pragma omp parallel
-        {
-            const auto [lo, hi] = thread_share(ctx.pairs.ranges, n);
-            for (std::size_t i = lo; i < hi; ++i) {
-                const SphMaterial& m = ctx.materials[P.material[i]];
-                const double ratio = P.rho[i] / m.rest_density;
-                // γ = 7 in the usual case: integer power by multiplication (std::pow is slow)
-                double rg;
-                if (m.gamma == 7.0) {
-                    const double r2 = ratio * ratio;
-                    rg = r2 * r2 * r2 * ratio;
-                } else {
-                    rg = std::pow(ratio, m.gamma);
-                }
-                double p = m.reference_pressure() * (rg - 1.0) + m.background_pressure;
-                if (!is_fluid(P.kind[i]) && p < m.background_pressure) p = m.background_pressure;
-                P.p[i] = p;
+        for (std::size_t i = lo; i < hi; ++i) {
+            const SphMaterial& m = ctx.materials[P.material[i]];
+            const double ratio = P.rho[i] / m.rest_density;
+            // γ = 7 in the usual case: integer power by multiplication (std::pow is slow)
+            double rg;
+            if (m.gamma == 7.0) {
+                const double r2 = ratio * ratio;
+                rg = r2 * r2 * r2 * ratio;
+            } else {
+                rg = std::pow(ratio, m.gamma);
             }
+            double p = m.reference_pressure() * (rg - 1.0) + m.background_pressure;
+            if (!is_fluid(P.kind[i]) && p < m.background_pressure) p = m.background_pressure;
+            P.p[i] = p;
         }
     }
 };

@@ -43,9 +43,13 @@ public:
                               "needs the liquid fraction of a thermal model (heat coupled into "
                               "the SPH step)");
         }
+        alpha_ = alpha;
         mu_.resize(P.size());
-        for (std::size_t i = 0; i < P.size(); ++i)
-            mu_[i] = ctx.materials[P.material[i]].viscosity * ratio((*alpha)[i]);
+    }
+    void prepare_range(const StepContext<Dim>& ctx, std::size_t lo, std::size_t hi) override {
+        const auto& P = ctx.particles;
+        for (std::size_t i = lo; i < hi; ++i)
+            mu_[i] = ctx.materials[P.material[i]].viscosity * ratio((*alpha_)[i]);
     }
     void accumulate(const StepContext<Dim>& ctx, std::size_t i, Vec& dv,
                     double& drho) const override {
@@ -105,6 +109,7 @@ private:
     bool kozeny_;
     double eta2_, a_, eps_;
     std::vector<double> mu_;
+    const std::vector<double>* alpha_ = nullptr;  // the liquid fractions (set by prepare)
 };
 
 config::Bounds positive() { return config::Bounds::positive(); }

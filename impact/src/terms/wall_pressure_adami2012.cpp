@@ -42,30 +42,27 @@ public:
         g_[Dim - 1] = -s.get("g");
     }
     [[nodiscard]] std::string name() const override { return "wall_pressure_adami2012"; }
-    void prepare(StepContext<Dim>& ctx) override {
+    // a wall's pressure is the fluid neighbours' (their equation of state, an earlier term)
+    [[nodiscard]] bool prepare_reads_others() const override { return true; }
+    void prepare_range(const StepContext<Dim>& ctx, std::size_t lo, std::size_t hi) override {
         auto& P = ctx.particles;
         const auto& L = ctx.pairs;
-        const std::size_t n = P.size();
-#pragma omp parallel
-        {
-            const auto [lo, hi] = thread_share(ctx.pairs.ranges, n);
-            for (std::size_t i = lo; i < hi; ++i) {
-                if (is_fluid(P.kind[i])) continue;
-                const SphMaterial& m = ctx.materials[P.material[i]];
-                double sw = 0, sp = 0;
-                for (std::size_t k = L.offset[i]; k < L.offset[i + 1]; ++k) {
-                    const auto j = L.j[k];
-                    if (!is_fluid(P.kind[j])) continue;
-                    sw += L.w[k];
-                    sp += L.w[k] * (P.p[j] + P.rho[j] * g_.dot(L.dx[k]));  // dx = x_w − x_f
-                }
-                const double b = m.background_pressure;
-                const double pe = sw > 0 ? sp / sw : b;
-                const double pw = tension_ ? pe : std::max(pe, b);
-                P.p[i] = pw;
-                const double ratio = std::max(1.0 + (pw - b) / m.reference_pressure(), kMinRatio);
-                P.rho[i] = m.rest_density * std::pow(ratio, 1.0 / m.gamma);
+        for (std::size_t i = lo; i < hi; ++i) {
+            if (is_fluid(P.kind[i])) continue;
+            const SphMaterial& m = ctx.materials[P.material[i]];
+            double sw = 0, sp = 0;
+            for (std::size_t k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+                const auto j = L.j[k];
+                if (!is_fluid(P.kind[j])) continue;
+                sw += L.w[k];
+                sp += L.w[k] * (P.p[j] + P.rho[j] * g_.dot(L.dx[k]));  // dx = x_w − x_f
             }
+            const double b = m.background_pressure;
+            const double pe = sw > 0 ? sp / sw : b;
+            const double pw = tension_ ? pe : std::max(pe, b);
+            P.p[i] = pw;
+            const double ratio = std::max(1.0 + (pw - b) / m.reference_pressure(), kMinRatio);
+            P.rho[i] = m.rest_density * std::pow(ratio, 1.0 / m.gamma);
         }
     }
     void accumulate(const StepContext<Dim>& ctx, std::size_t i, Vec& dv,

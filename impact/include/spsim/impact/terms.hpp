@@ -56,8 +56,17 @@ public:
     using Vec = Eigen::Matrix<double, Dim, 1>;
     virtual ~Term() = default;
     [[nodiscard]] virtual std::string name() const = 0;
-    //! Once per step, before the rates are gathered (may write per-particle state).
+    //! Once per step, before the rates are gathered (may write per-particle state): on one
+    //! thread, before any term's prepare_range.
     virtual void prepare(StepContext<Dim>& ctx) {}
+    //! The per-particle part of the step's preparation, for particles lo .. hi-1: called by
+    //! every thread of the solver's rates region for its own range, in term order, after every
+    //! prepare(). It may write the state of particles in its range only, and may read that of
+    //! others only if prepare_reads_others() (the threads then finish the earlier terms' ranges
+    //! first). The rates are gathered after every term's ranges are done.
+    virtual void prepare_range(const StepContext<Dim>& ctx, std::size_t lo, std::size_t hi) {}
+    //! Whether prepare_range reads what earlier terms' prepare_range wrote for other particles.
+    [[nodiscard]] virtual bool prepare_reads_others() const { return false; }
     //! Whether the term reads pairs of two boundary (wall / solid) particles, for boundary
     //! particles that have fluid neighbours; when no term does, the neighbour search leaves those
     //! pairs out, and when one does, a boundary particle with no fluid candidate gets an empty row
