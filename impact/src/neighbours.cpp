@@ -37,9 +37,9 @@ std::pair<std::size_t, std::size_t> thread_share(const std::vector<std::size_t>&
     return {n * t / team, n * (t + 1) / team};
 }
 
-double thread_cpu_seconds() {
+double work_clock_seconds() {
     timespec ts{};
-    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    clock_gettime(CLOCK_MONOTONIC, &ts);
     return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
@@ -352,7 +352,7 @@ void CellList<Dim>::pairs_from(const CandidateList& cand, const std::vector<Vec>
         // next free slot of this thread's rows (backwards: one past it)
         std::size_t pos = in_place ? meet : 0;
         if (t == 1) offset[lo] = meet;
-        const double cpu0 = team > 1 ? thread_cpu_seconds() : 0.0;
+        const double cpu0 = team > 1 ? work_clock_seconds() : 0.0;
         kernel.dispatch([&](auto type) {
             constexpr KernelType T = decltype(type)::value;
             if (backwards) {
@@ -398,10 +398,10 @@ void CellList<Dim>::pairs_from(const CandidateList& cand, const std::vector<Vec>
         });
         buf.pairs = backwards ? meet - pos : in_place ? pos - meet : pos;
         if (planned && team > 1)
-            out.build.busy[t] = thread_cpu_seconds() - cpu0;  // not the wait at the barrier
+            out.build.busy[t] = work_clock_seconds() - cpu0;  // not the wait at the barrier
         if (team > 2) {
 #pragma omp barrier
-            const double cpu1 = thread_cpu_seconds();
+            const double cpu1 = work_clock_seconds();
             if (!in_place) {
                 // where this thread's rows start: after the second thread's and those between
                 std::size_t base = meet;
@@ -414,7 +414,7 @@ void CellList<Dim>::pairs_from(const CandidateList& cand, const std::vector<Vec>
                 std::copy_n(buf.pf.data(), buf.pairs, out.f.data() + base);
             }
             // the move is this range's work too
-            if (planned) out.build.busy[t] += thread_cpu_seconds() - cpu1;
+            if (planned) out.build.busy[t] += work_clock_seconds() - cpu1;
         }
     }
     if (team_size != threads) out.build = LoadSplit{};  // no measurement for this team

@@ -164,12 +164,12 @@ void Solver<Dim>::compute_rates(Kick* kick) {
         const bool timed =
             loop_split_.busy.size() == static_cast<std::size_t>(omp_get_num_threads()) &&
             omp_get_num_threads() > 1;
-        double cpu0 = timed ? thread_cpu_seconds() : 0.0;
-        // the CPU time of this thread's range, not the waits at the barriers
+        double cpu0 = timed ? work_clock_seconds() : 0.0;
+        // the time of this thread's range, not the waits at the barriers
         auto barrier = [&] {
-            if (timed) loop_split_.busy[t] += thread_cpu_seconds() - cpu0;
+            if (timed) loop_split_.busy[t] += work_clock_seconds() - cpu0;
 #pragma omp barrier
-            if (timed) cpu0 = thread_cpu_seconds();
+            if (timed) cpu0 = work_clock_seconds();
         };
         for (auto& term : terms_) {
             if (term->prepare_reads_others()) barrier();
@@ -212,7 +212,7 @@ void Solver<Dim>::compute_rates(Kick* kick) {
         }
         // the rates loop's cost per particle differs most between kinds: it steers the next
         // split
-        if (timed) loop_split_.busy[t] += thread_cpu_seconds() - cpu0;
+        if (timed) loop_split_.busy[t] += work_clock_seconds() - cpu0;
     }
     phases_.prepare += prepared - t0;
     phases_.rates += wall_now() - prepared;

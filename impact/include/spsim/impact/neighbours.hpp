@@ -78,7 +78,7 @@ template <class T>
 using Buffer = std::vector<T, NoInitAllocator<T>>;
 
 //! Load balance of a loop over particles split into contiguous ranges, one a thread: the bounds
-//! of the last split, the CPU seconds each thread spent on its range since (the caller adds
+//! of the last split, the seconds each thread spent on its range since (the caller adds
 //! them to `busy`), and each range's weight then (e.g. its candidate pairs). `next` returns the
 //! bounds that give each thread an equal share of the work these predict, moved half way from
 //! the old bounds, with the weights' prefix sums `prefix` (n + 1 entries, non-decreasing; equal
@@ -122,9 +122,12 @@ struct PairList {
 std::pair<std::size_t, std::size_t> thread_share(const std::vector<std::size_t>& ranges,
                                                  std::size_t n);
 
-//! CPU time of the calling thread [s] (CLOCK_THREAD_CPUTIME_ID: time the thread was preempted
-//! on a loaded machine is not counted, so the load balance measures work, not the machine).
-double thread_cpu_seconds();
+//! The clock of the load balance [s]: CLOCK_MONOTONIC (~30 ns a call). A thread's CPU clock
+//! (CLOCK_THREAD_CPUTIME_ID) would leave out the time the thread was preempted on a loaded
+//! machine, but costs ~1.3 us a call on the project's machines (a system call), 2 % of a
+//! two-thread dam-break step at the four calls a step needs; and a thread that loses its core
+//! for a while is then given less work, which is what the wall time wants.
+double work_clock_seconds();
 
 //! Verlet neighbour candidates (Verlet, Phys. Rev. 159 (1967) 98): for every particle, the
 //! particles closer than a search radius (the kernel support plus a skin) at the positions of
