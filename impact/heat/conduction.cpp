@@ -164,6 +164,11 @@ struct ConductionSolver::Implicit {
     bool pattern = false;
     Matrix a, kdt, jac;
     std::vector<int> diag, off_ij, off_ji, mirror_pos;
+    // For the assembly in gather form: the pairs of each particle in increasing pair index
+    // (pairs_of[pairs_start[i] ..]), where pair k's mirrored-wall entries start in mirror_pos,
+    // and the pairs' weights w_ij dt of the step.
+    std::vector<int> pairs_start, pairs_of, mirror_first;
+    std::vector<double> w;
 };
 
 ConductionSolver::ConductionSolver(HeatParticles& particles, std::vector<PhaseProperties> materials,
@@ -1016,48 +1021,83 @@ void ConductionSolver::implicit_step(double dt) {
         im.jac = im.a;
         im.pattern = true;
     }
-    Eigen::VectorXd b = Eigen::VectorXd::Zero(nu), ct(nu), mass(nu);
-    double* av = im.a.valuePtr();
-    std::fill(av, av + im.a.nonZeros(), 0.0);
-    for (Eigen::Index r = 0; r < nu; ++r) {
-        const auto i = static_cast<std::size_t>(im.particle[static_cast<std::size_t>(r)]);
-        const auto& m = materials_[static_cast<std::size_t>(p_.material[i])];
-        ct[r] = std::min(m.cs, m.cl);
-        mass[r] = p_.mass[i];
-        av[im.diag[static_cast<std::size_t>(r)]] += mass[r] * ct[r];
+    if (im.pairs_start.size() != n + 1) {
+        // each particle's pairs in increasing k (a counting sort by particle, filled in k
+        // order), and the first mirror entry of every pair in the order of the pattern above
+        const std::size_t np = pi_.size();
+        im.pairs_start.assign(n + 1, 0);
+        for (std::size_t k = 0; k < np; ++k) {
+            ++im.pairs_start[static_cast<std::size_t>(pi_[k]) + 1];
+            ++im.pairs_start[static_cast<std::size_t>(pj_[k]) + 1];
+        }
+        for (std::size_t i = 0; i < n; ++i) im.pairs_start[i + 1] += im.pairs_start[i];
+        im.pairs_of.resize(static_cast<std::size_t>(im.pairs_start[n]));
+        std::vector<int> fill(im.pairs_start.begin(), im.pairs_start.end() - 1);
+        im.mirror_first.assign(np + 1, 0);
+        for (std::size_t k = 0; k < np; ++k) {
+            const auto i = static_cast<std::size_t>(pi_[k]);
+            const auto j = static_cast<std::size_t>(pj_[k]);
+            im.pairs_of[static_cast<std::size_t>(fill[i]++)] = static_cast<int>(k);
+            im.pairs_of[static_cast<std::size_t>(fill[j]++)] = static_cast<int>(k);
+            const int ri = im.unknown[i], rj = im.unknown[j];
+            int used = 0;
+            if (ri >= 0 && rj < 0 && has_mirror(j))
+                used = mirror_start_[j + 1] - mirror_start_[j];
+            else if (rj >= 0 && ri < 0 && has_mirror(i))
+                used = mirror_start_[i + 1] - mirror_start_[i];
+            im.mirror_first[k + 1] = im.mirror_first[k] + used;
+        }
     }
-    std::size_t mirror_next = 0;
-    for (std::size_t k = 0; k < pi_.size(); ++k) {
+    Eigen::VectorXd b(nu), ct(nu), mass(nu);
+    double* av = im.a.valuePtr();
+    // The pairs' weights, then every row by itself (gather form, in parallel): row r's
+    // entries receive their terms in increasing pair index, the order of a loop over the
+    // pairs that adds each pair's terms to both rows, so the sums do not depend on the threads.
+    const auto npairs = static_cast<std::ptrdiff_t>(pi_.size());
+    im.w.resize(pi_.size());
+#pragma omp parallel for schedule(static) if (npairs >= kParallelMin)
+    for (std::ptrdiff_t q = 0; q < npairs; ++q) {
+        const auto k = static_cast<std::size_t>(q);
         const auto i = static_cast<std::size_t>(pi_[k]);
         const auto j = static_cast<std::size_t>(pj_[k]);
         const double kij = k_[i] * k_[j] / (k_[i] + k_[j]);
-        const double w = -4.0 * p_.mass[i] * p_.mass[j] * kij * pf_[k] /
-                         (p_.density[i] * p_.density[j]) * dt;
-        const int ri = im.unknown[i], rj = im.unknown[j];
-        if (ri >= 0) av[im.diag[static_cast<std::size_t>(ri)]] += w;
-        if (rj >= 0) av[im.diag[static_cast<std::size_t>(rj)]] += w;
-        // A fixed wall particle: constant, or mirrored T_w = Tb (1 − s) + s T_m.
-        auto wall_term = [&](int r, std::size_t wall) {
-            if (has_mirror(wall)) {
-                // T_w = Tb (1 − Σ w_k) + Σ w_k T_k
+        im.w[k] = -4.0 * p_.mass[i] * p_.mass[j] * kij * pf_[k] /
+                  (p_.density[i] * p_.density[j]) * dt;
+    }
+    const int* outer = im.a.outerIndexPtr();
+#pragma omp parallel for schedule(static) if (nu >= kParallelMin)
+    for (Eigen::Index r = 0; r < nu; ++r) {
+        const auto i = static_cast<std::size_t>(im.particle[static_cast<std::size_t>(r)]);
+        const auto& m = materials_[static_cast<std::size_t>(p_.material[i])];
+        std::fill(av + outer[r], av + outer[r + 1], 0.0);
+        ct[r] = std::min(m.cs, m.cl);
+        mass[r] = p_.mass[i];
+        double& d = av[im.diag[static_cast<std::size_t>(r)]];
+        d += mass[r] * ct[r];
+        double br = 0.0;
+        for (int q = im.pairs_start[i]; q < im.pairs_start[i + 1]; ++q) {
+            const auto k = static_cast<std::size_t>(im.pairs_of[static_cast<std::size_t>(q)]);
+            const double w = im.w[k];
+            d += w;
+            const bool first = static_cast<std::size_t>(pi_[k]) == i;
+            const auto other = static_cast<std::size_t>(first ? pj_[k] : pi_[k]);
+            if (im.unknown[other] >= 0) {
+                av[first ? im.off_ij[k] : im.off_ji[k]] -= w;
+            } else if (has_mirror(other)) {
+                // a fixed wall mirrored from the interior: T_w = Tb (1 − Σ w_e) + Σ w_e T_e
                 double sw = 0.0;
-                for (int e = mirror_start_[wall]; e < mirror_start_[wall + 1]; ++e) {
-                    av[im.mirror_pos[mirror_next++]] -= w * mirror_w_[static_cast<std::size_t>(e)];
+                int pos = im.mirror_first[k];
+                for (int e = mirror_start_[other]; e < mirror_start_[other + 1]; ++e) {
+                    av[im.mirror_pos[static_cast<std::size_t>(pos++)]] -=
+                        w * mirror_w_[static_cast<std::size_t>(e)];
                     sw += mirror_w_[static_cast<std::size_t>(e)];
                 }
-                b[r] += w * wall_base_[wall] * (1.0 - sw);
+                br += w * wall_base_[other] * (1.0 - sw);
             } else {
-                b[r] += w * p_.temperature[wall];
+                br += w * p_.temperature[other];  // a fixed wall at its own temperature
             }
-        };
-        if (ri >= 0 && rj >= 0) {
-            av[im.off_ij[k]] -= w;
-            av[im.off_ji[k]] -= w;
-        } else if (ri >= 0) {
-            wall_term(ri, j);
-        } else if (rj >= 0) {
-            wall_term(rj, i);
         }
+        b[r] = br;
     }
     const Matrix& a = im.a;
     // Symmetric positive definite without mirrored walls (SimplicialLDLT); the mirror terms
@@ -1115,22 +1155,27 @@ void ConductionSolver::implicit_step(double dt) {
         newton.setMaxIterations(2000);
         Eigen::VectorXd d(nu);
         for (int nit = 0; nit < 30 && it < opt_.max_enthalpy_iterations; ++nit, ++it) {
+#pragma omp parallel for schedule(static) if (nu >= kParallelMin)
             for (Eigen::Index r = 0; r < nu; ++r)
                 d[r] = dtdh(static_cast<std::size_t>(im.particle[static_cast<std::size_t>(r)]),
                             hk[r]);
             const Eigen::VectorXd res = mass.cwiseProduct(hk - hn) + kdt * tk - b;
-            // J = K dt diag(d) + M on the fixed pattern
+            // J = K dt diag(d) + M on the fixed pattern, row by row
             Matrix& jac = im.jac;
             const int* col = kdt.innerIndexPtr();
+            const int* rows = kdt.outerIndexPtr();
             const double* kv = kdt.valuePtr();
             double* jv = jac.valuePtr();
-            for (Eigen::Index q = 0; q < kdt.nonZeros(); ++q) jv[q] = kv[q] * d[col[q]];
-            for (Eigen::Index r = 0; r < nu; ++r)
+#pragma omp parallel for schedule(static) if (nu >= kParallelMin)
+            for (Eigen::Index r = 0; r < nu; ++r) {
+                for (int q = rows[r]; q < rows[r + 1]; ++q) jv[q] = kv[q] * d[col[q]];
                 jv[im.diag[static_cast<std::size_t>(r)]] += mass[r];
+            }
             newton.compute(jac);
             const Eigen::VectorXd dh = newton.solve(-res);
             if (newton.info() != Eigen::Success) break;
             double change = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : change) if (nu >= kParallelMin)
             for (Eigen::Index r = 0; r < nu; ++r) {
                 const auto i = static_cast<std::size_t>(im.particle[static_cast<std::size_t>(r)]);
                 const auto& m = materials_[static_cast<std::size_t>(p_.material[i])];
