@@ -51,44 +51,48 @@ const std::vector<double>& ParticleStore<Dim>::scalar(const std::string& name) c
     throw std::out_of_range("no particle field " + name);
 }
 
-namespace {
-// Reorders one array; called inside the parallel region of permute() (the gather is split
-// between the threads, each array after the previous one).
-template <class T>
-void apply_order(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<T>& out) {
-    const std::size_t n = order.size();
-#pragma omp single
-    out.resize(n);
-#pragma omp for schedule(static)
-    for (std::size_t k = 0; k < n; ++k) out[k] = v[order[k]];
-#pragma omp single
-    v.swap(out);
-}
-}  // namespace
-
 template <int Dim>
 void ParticleStore<Dim>::permute(const std::vector<std::uint32_t>& order) {
-    std::vector<Vec> vecs;
-    std::vector<double> reals;
-    std::vector<std::uint8_t> kinds;
-    std::vector<std::uint16_t> materials;
-    std::vector<std::int64_t> ids;
-#pragma omp parallel
-    {
-        apply_order(x, order, vecs);
-        apply_order(v, order, vecs);
-        apply_order(a, order, vecs);
-        apply_order(rho, order, reals);
-        apply_order(drho, order, reals);
-        apply_order(p, order, reals);
-        apply_order(mass, order, reals);
-        apply_order(kind, order, kinds);
-        apply_order(material, order, materials);
-        apply_order(id, order, ids);
-        apply_order(chi, order, reals);
-        apply_order(zeta, order, reals);
-        for (auto& e : extra) apply_order(e.values, order, reals);
+    // every array gathered in one parallel pass (one barrier), then swapped in
+    const std::size_t n = order.size();
+    std::vector<Vec> nx(n), nv(n), na(n);
+    std::vector<double> nrho(n), ndrho(n), np(n), nmass(n), nchi(n), nzeta(n);
+    std::vector<std::uint8_t> nkind(n);
+    std::vector<std::uint16_t> nmaterial(n);
+    std::vector<std::int64_t> nid(n);
+    std::vector<std::vector<double>> nextra(extra.size(), std::vector<double>(n));
+    const auto count = static_cast<std::ptrdiff_t>(n);
+#pragma omp parallel for schedule(static)
+    for (std::ptrdiff_t q = 0; q < count; ++q) {
+        const auto k = static_cast<std::size_t>(q);
+        const std::size_t o = order[k];
+        nx[k] = x[o];
+        nv[k] = v[o];
+        na[k] = a[o];
+        nrho[k] = rho[o];
+        ndrho[k] = drho[o];
+        np[k] = p[o];
+        nmass[k] = mass[o];
+        nkind[k] = kind[o];
+        nmaterial[k] = material[o];
+        nid[k] = id[o];
+        nchi[k] = chi[o];
+        nzeta[k] = zeta[o];
+        for (std::size_t e = 0; e < extra.size(); ++e) nextra[e][k] = extra[e].values[o];
     }
+    x.swap(nx);
+    v.swap(nv);
+    a.swap(na);
+    rho.swap(nrho);
+    drho.swap(ndrho);
+    p.swap(np);
+    mass.swap(nmass);
+    kind.swap(nkind);
+    material.swap(nmaterial);
+    id.swap(nid);
+    chi.swap(nchi);
+    zeta.swap(nzeta);
+    for (std::size_t e = 0; e < extra.size(); ++e) extra[e].values.swap(nextra[e]);
 }
 
 template <int Dim>
