@@ -152,28 +152,33 @@ void Solver<Dim>::compute_rates(Kick* kick) {
     const std::size_t n = p_.size();
     const auto& rt = rate_terms_;
     // One parallel region: the terms' per-particle preparation (Term::prepare_range), then the
-    // rates. The loops' ranges (PairList::ranges) hold equal shares of the region's cost as last
-    // measured, so the varying cost per particle (boundary particles have fluid neighbours only
-    // and skip most terms) is balanced; each rate is one particle's sum, so the result does not
-    // depend on the split.
+    // rates. Each part splits the particles by its own measured cost (the preparation's falls
+    // mostly on the walls, the rates' on the fluid; with one split for both, the barrier
+    // between them would find each part unbalanced the other way): the rates by the loops'
+    // ranges (PairList::ranges, which the kick and the drift take too), the preparation by
+    // prepare_split_. Each rate is one particle's sum and each prepared value one particle's,
+    // so the result does not depend on the splits.
+    const int threads = omp_get_max_threads();
+    const std::vector<std::size_t> prep = prepare_split_.next(pairs_.offset.data(), n, threads);
     double prepared = 0;  // wall time at the end of the preparation (thread 0)
 #pragma omp parallel
     {
         const auto [lo, hi] = thread_share(pairs_.ranges, n);
+        const auto [plo, phi] = thread_share(prep, n);
         const int t = omp_get_thread_num();
         const bool timed =
             loop_split_.busy.size() == static_cast<std::size_t>(omp_get_num_threads()) &&
-            omp_get_num_threads() > 1;
+            prepare_split_.busy.size() == loop_split_.busy.size() && omp_get_num_threads() > 1;
         double cpu0 = timed ? work_clock_seconds() : 0.0;
-        // the time of this thread's range, not the waits at the barriers
+        // the time of this thread's range in the preparation, not the waits at the barriers
         auto barrier = [&] {
-            if (timed) loop_split_.busy[t] += work_clock_seconds() - cpu0;
+            if (timed) prepare_split_.busy[t] += work_clock_seconds() - cpu0;
 #pragma omp barrier
             if (timed) cpu0 = work_clock_seconds();
         };
         for (auto& term : terms_) {
             if (term->prepare_reads_others()) barrier();
-            term->prepare_range(ctx, lo, hi);
+            term->prepare_range(ctx, plo, phi);
         }
         barrier();  // the rates read the prepared state of every particle
         if (t == 0) prepared = wall_now();

@@ -180,7 +180,8 @@ private:
     Kernel<Dim> kernel_;
     CellList<Dim> cells_;
     PairList<Dim> pairs_;
-    LoadSplit loop_split_;  // the particle loops' split (PairList::ranges)
+    LoadSplit loop_split_;     // the particle loops' split (PairList::ranges)
+    LoadSplit prepare_split_;  // the split of the terms' per-particle preparation
     CandidateList cand_;
     std::vector<Vec> x_cand_;              // positions at the candidate search
     std::vector<std::uint8_t> kind_cand_;  // kinds at the candidate search
