@@ -135,8 +135,15 @@ std::string options_text(const splat::SplatRunOptions& o) {
                     ";smoothing_ratio=" + format_number(o.smoothing_ratio) +
                     ";sound_speed_factor=" + format_number(o.sound_speed_factor) + ";terms=";
     for (const auto& n : o.terms) t += n + ",";
-    t += ";term_settings=" + std::to_string(o.term_settings.size()) +
-         ";latent_method=" + o.latent_method +
+    // the term settings by name and value (none in a library read from a scene, where the
+    // text stays "term_settings=0" as before, so existing entries keep their hashes)
+    t += ";term_settings=" + std::to_string(o.term_settings.size());
+    for (const auto& g : o.term_settings) {
+        t += ":" + g.name + "{";
+        for (const auto& [key, value] : g.values) t += key + "=" + format_number(value) + ",";
+        t += "}";
+    }
+    t += ";latent_method=" + o.latent_method +
          ";latent_half_width=" + format_number(o.latent_half_width) +
          ";lattice_correction=" + std::to_string(o.lattice_correction) +
          ";mushy_viscosity=" + splat::mushy_viscosity_text(o) +  // law and its parameters

@@ -247,6 +247,13 @@ TEST(Library, SceneSectionIsReadAndChecked) {
     EXPECT_EQ(no_mushy.sph.mushy_viscosity, "none");
     EXPECT_NE(no_mushy.sph_text, read("").sph_text);
     EXPECT_THROW((void)read("[library.sph]\nmushy_viscosity = \"cubic\"\n"), ConfigError);
+    // a term setting's value is an input too (not only how many settings there are), and a
+    // library without any keeps the text it had before settings were hashed
+    EXPECT_NE(c.sph_text.find("term_settings=0;"), std::string::npos) << c.sph_text;
+    impact::splat::SplatRunOptions a = c.sph, b = c.sph;
+    a.term_settings.push_back(impact::TermSettings{"gravity", {{"g", 9.81}}});
+    b.term_settings.push_back(impact::TermSettings{"gravity", {{"g", 0.0}}});
+    EXPECT_NE(options_text(a), options_text(b));
     EXPECT_THROW((void)read("[library]\ndiameter = []\n"), ConfigError);
     EXPECT_THROW((void)read("[library]\ndiameter = [1e-6, 1e-6]\n"), ConfigError);
     EXPECT_THROW((void)read("[library]\nvelocity = [-5]\n"), ConfigError);
