@@ -1,6 +1,7 @@
 #include "spsim/impact/particles.hpp"
 
 #include <stdexcept>
+#include <tuple>
 
 #include "spsim/core/errors.hpp"
 
@@ -51,48 +52,35 @@ const std::vector<double>& ParticleStore<Dim>::scalar(const std::string& name) c
     throw std::out_of_range("no particle field " + name);
 }
 
-template <int Dim>
-void ParticleStore<Dim>::permute(const std::vector<std::uint32_t>& order) {
-    // every array gathered in one parallel pass (one barrier), then swapped in
+namespace {
+
+//! arrays[k] = arrays[order[k]] for every array, and for every vector `more` points to, in one
+//! parallel pass over k (one barrier), the gathered copies then swapped in.
+template <class... T>
+void gather_all(const std::vector<std::uint32_t>& order, const std::vector<std::vector<double>*>& more,
+                std::vector<T>&... arrays) {
     const std::size_t n = order.size();
-    std::vector<Vec> nx(n), nv(n), na(n);
-    std::vector<double> nrho(n), ndrho(n), np(n), nmass(n), nchi(n), nzeta(n);
-    std::vector<std::uint8_t> nkind(n);
-    std::vector<std::uint16_t> nmaterial(n);
-    std::vector<std::int64_t> nid(n);
-    std::vector<std::vector<double>> nextra(extra.size(), std::vector<double>(n));
+    std::tuple<std::vector<T>...> out{std::vector<T>(n)...};
+    std::vector<std::vector<double>> more_out(more.size(), std::vector<double>(n));
     const auto count = static_cast<std::ptrdiff_t>(n);
 #pragma omp parallel for schedule(static)
     for (std::ptrdiff_t q = 0; q < count; ++q) {
         const auto k = static_cast<std::size_t>(q);
         const std::size_t o = order[k];
-        nx[k] = x[o];
-        nv[k] = v[o];
-        na[k] = a[o];
-        nrho[k] = rho[o];
-        ndrho[k] = drho[o];
-        np[k] = p[o];
-        nmass[k] = mass[o];
-        nkind[k] = kind[o];
-        nmaterial[k] = material[o];
-        nid[k] = id[o];
-        nchi[k] = chi[o];
-        nzeta[k] = zeta[o];
-        for (std::size_t e = 0; e < extra.size(); ++e) nextra[e][k] = extra[e].values[o];
+        std::apply([&](auto&... dst) { ((dst[k] = arrays[o]), ...); }, out);
+        for (std::size_t e = 0; e < more.size(); ++e) more_out[e][k] = (*more[e])[o];
     }
-    x.swap(nx);
-    v.swap(nv);
-    a.swap(na);
-    rho.swap(nrho);
-    drho.swap(ndrho);
-    p.swap(np);
-    mass.swap(nmass);
-    kind.swap(nkind);
-    material.swap(nmaterial);
-    id.swap(nid);
-    chi.swap(nchi);
-    zeta.swap(nzeta);
-    for (std::size_t e = 0; e < extra.size(); ++e) extra[e].values.swap(nextra[e]);
+    std::apply([&](auto&... dst) { (arrays.swap(dst), ...); }, out);
+    for (std::size_t e = 0; e < more.size(); ++e) more[e]->swap(more_out[e]);
+}
+
+}  // namespace
+
+template <int Dim>
+void ParticleStore<Dim>::permute(const std::vector<std::uint32_t>& order) {
+    std::vector<std::vector<double>*> more;
+    for (auto& e : extra) more.push_back(&e.values);
+    gather_all(order, more, x, v, a, rho, drho, p, mass, kind, material, id, chi, zeta);
 }
 
 template <int Dim>
