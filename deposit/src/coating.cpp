@@ -2,7 +2,16 @@
 
 #include <omp.h>
 #if defined(__GNUC__) && defined(__x86_64__)
+// (GCC 12 warns of its own _mm512_undefined_pd, inlined into padded_rows_avx512, as maybe
+// uninitialized: a false alarm, silenced where the header defines it)
+#if !defined(__clang__)
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <immintrin.h>
+#if !defined(__clang__)
+#pragma GCC diagnostic pop
+#endif
 #define SPSIM_DEPOSIT_AVX2 1
 #else
 #define SPSIM_DEPOSIT_AVX2 0
@@ -67,6 +76,11 @@ bool have_avx2() {
     static const bool yes = __builtin_cpu_supports("avx2");
     return yes;
 }
+// And AVX-512 (F and VL): the map sampling eight lanes wide (padded_rows_avx512).
+bool have_avx512() {
+    static const bool yes = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vl");
+    return yes;
+}
 #endif
 
 // Sort in place on the OpenMP threads (libstdc++'s parallel mode; else std::sort): for the
@@ -83,9 +97,12 @@ void sort_in_place(It begin, It end, Less less) {
 // Room for n elements in v, in transparent huge pages where the system gives them on request
 // (Linux, THP "madvise"): the per-cell arrays are laid in rows ~10^4 cells apart, so a splat
 // touches a page per row and array, and with 4 KiB pages most of those touches miss the TLB.
-// Asked before the pages are first touched (assign after this does not reallocate).
+// Asked before the pages are first touched (assign after this does not reallocate). With
+// `prefault` (outside a parallel region), the pages are then first touched on the threads, a
+// byte a 4 KiB page: the page faults, and the kernel's zeroing of each (huge) page, in
+// parallel instead of in the serial assign or resize that fills the array next.
 template <class V>
-void reserve_huge(V& v, std::size_t n) {
+void reserve_huge(V& v, std::size_t n, bool prefault = true) {
     v.reserve(n);
 #if defined(__linux__) && defined(MADV_HUGEPAGE)
     constexpr std::uintptr_t kHuge = std::uintptr_t{1} << 21;
@@ -94,6 +111,15 @@ void reserve_huge(V& v, std::size_t n) {
     const auto p = reinterpret_cast<std::uintptr_t>(v.data());
     const std::uintptr_t lo = (p + kHuge - 1) & ~(kHuge - 1), hi = (p + bytes) & ~(kHuge - 1);
     if (hi > lo) (void)madvise(reinterpret_cast<void*>(lo), hi - lo, MADV_HUGEPAGE);  // a hint
+    if (prefault && !omp_in_parallel()) {
+        constexpr std::size_t kPage = 4096;
+        volatile unsigned char* b = reinterpret_cast<unsigned char*>(v.data());
+        const std::ptrdiff_t pages = static_cast<std::ptrdiff_t>((bytes + kPage - 1) / kPage);
+#pragma omp parallel for schedule(static)
+        for (std::ptrdiff_t k = 0; k < pages; ++k) b[static_cast<std::size_t>(k) * kPage] = 0;
+    }
+#else
+    (void)prefault;
 #endif
 }
 
@@ -312,6 +338,10 @@ void Coating::footprint_range(double x, double r, int& lo, int& hi) const {
     if (hi < lo) lo = hi = static_cast<int>(std::floor(x / dx));
 }
 
+void Coating::Sums::reserve_block(std::vector<VoidRun>& v) {
+    reserve_huge(v, kRunBlock, false);  // (filled run by run: touched as filled)
+}
+
 std::uint32_t Coating::take_index() {
     const std::uint32_t k = next_index_++;
     if (tiled() && laid_.size() < next_index_) laid_.resize(next_index_);
@@ -408,7 +438,14 @@ Coating::gather_body(Window& w, double x, double y, double r, bool heights) cons
             const std::size_t r0 = static_cast<std::size_t>(w.row[b]) * surface_.nx;
             const float* row = &surface_.h[r0];
             double* hl = &w.hl[static_cast<std::size_t>(b) * w.w];
-            for (int a = w.lo[b]; a < w.hi[b]; ++a) hl[a] = row[w.col[a]];
+            const int lo = w.lo[b], hi = w.hi[b];
+            if (hi > lo && w.col[hi - 1] - w.col[lo] == hi - 1 - lo) {
+                // the span does not wrap: one run of the grid row (a vectorized copy)
+                const float* src = row + w.col[lo] - lo;
+                for (int a = lo; a < hi; ++a) hl[a] = src[a];
+            } else {
+                for (int a = lo; a < hi; ++a) hl[a] = row[w.col[a]];
+            }
 #if defined(__GNUC__)
             // The splat counts of the span are written when it is laid: fetch them meanwhile.
             for (int a = w.lo[b]; a < w.hi[b]; a += 32) __builtin_prefetch(&count_[r0 + w.col[a]], 1);
@@ -595,6 +632,7 @@ StampResult Coating::stamp_map(double x, double y, double diameter, double volum
     p.blend_count = static_cast<std::uint32_t>(entries.size());
     p.angle = angle;
     p.reach = map_reach(lookup, entries.data(), entries.size(), diameter);
+    pad_maps(lookup);
     return map(windows_[0], acc_, p, lookup, entries.data(), weights.data(), take_index());
 }
 
@@ -613,6 +651,26 @@ StampResult Coating::disc(Window& w, Sums& sums, const Placement& p, std::uint32
     const double t = p.volume / (cells * a);  // volume-conserving thickness on the grid
     log_laid(index, Laid{t, -1, 1});
     return lay_footprint(w, sums, t, false, p.arrival, index);
+}
+
+void Coating::pad_maps(const splats::SplatLookup& lookup) {
+    const splats::SplatLibrary& lib = lookup.library();
+    if (!opt_.padded_maps) return;
+    if (padded_for_ == &lib && padded_.size() == lib.entries.size()) return;
+    padded_.assign(lib.entries.size(), {});
+    for (std::size_t k = 0; k < lib.entries.size(); ++k) {
+        const splats::ThicknessMap& mp = lib.entries[k].outcome.map;
+        if (mp.nx <= 0 || mp.ny <= 1 || mp.cell <= 0 ||
+            mp.thickness.size() != static_cast<std::size_t>(mp.nx) * mp.ny)
+            continue;  // (no map, or a 2D profile: as before)
+        const std::size_t px = static_cast<std::size_t>(mp.nx) + 2;
+        std::vector<double>& v = padded_[k];
+        v.assign(px * (static_cast<std::size_t>(mp.ny) + 2), 0.0);
+        for (int j = 0; j < mp.ny; ++j)
+            for (int i = 0; i < mp.nx; ++i)
+                v[(j + 1) * px + i + 1] = mp.thickness[static_cast<std::size_t>(j) * mp.nx + i];
+    }
+    padded_for_ = &lib;
 }
 
 void Coating::map_frame(MapFrame& f, const Placement& p, const splats::SplatLookup& lookup,
@@ -637,6 +695,9 @@ void Coating::map_frame(MapFrame& f, const Placement& p, const splats::SplatLook
         const double su = f.c * surface_.dx * f.src[q].inv, sv = -f.s * surface_.dx * f.src[q].inv;
         f.src[q].ru = std::abs(su) < 1e-9 ? 0.0 : 1.0 / su;
         f.src[q].rv = std::abs(sv) < 1e-9 ? 0.0 : 1.0 / sv;
+        if (padded_for_ == &lib && entries[q] < padded_.size() && ok && !f.src[q].revolved &&
+            !padded_[entries[q]].empty())
+            f.src[q].pad = padded_[entries[q]].data();
     }
 }
 
@@ -760,6 +821,85 @@ __attribute__((target("avx2"))) int fused_rows_avx2(const Source* e, std::size_t
     return a;
 }
 
+// The padded loop of map_tau (t[a] = Σ_q weight_q x padded map_q at the centre of column a,
+// the maps in order, each index clamped to the map's zero border) four columns at a time, for
+// a in [cs, ce) as far as whole groups of four go; returns the first column left. Operation
+// for operation the scalar loop's, so the same bits.
+template <class Source>
+__attribute__((target("avx2"))) int padded_rows_avx2(const Source* e, std::size_t nsrc, double* t,
+                                                     double gu0, double gv0, double du, double dv,
+                                                     int cs, int ce) {
+    const __m256d vgu0 = _mm256_set1_pd(gu0), vgv0 = _mm256_set1_pd(gv0);
+    const __m256d vdu = _mm256_set1_pd(du), vdv = _mm256_set1_pd(dv);
+    const __m256d border = _mm256_set1_pd(-1.0), vone = _mm256_set1_pd(1.0);
+    const __m128i lane = _mm_setr_epi32(0, 1, 2, 3);
+    const __m256d all = _mm256_castsi256_pd(_mm256_set1_epi64x(-1));  // gather every lane
+    int a = cs;
+    for (; a + 4 <= ce; a += 4) {
+        const __m256d va = _mm256_cvtepi32_pd(_mm_add_epi32(_mm_set1_epi32(a), lane));
+        const __m256d gu = _mm256_add_pd(vgu0, _mm256_mul_pd(va, vdu));
+        const __m256d gv = _mm256_add_pd(vgv0, _mm256_mul_pd(va, vdv));
+        __m256d tau = _mm256_setzero_pd();
+        for (std::size_t q = 0; q < nsrc; ++q) {
+            const __m256d inv = _mm256_set1_pd(e[q].inv);
+            const __m256d fi = _mm256_add_pd(_mm256_mul_pd(gu, inv), _mm256_set1_pd(e[q].hx));
+            const __m256d fj = _mm256_add_pd(_mm256_mul_pd(gv, inv), _mm256_set1_pd(e[q].hy));
+            const __m256d ci = _mm256_min_pd(_mm256_max_pd(_mm256_floor_pd(fi), border),
+                                             _mm256_set1_pd(static_cast<double>(e[q].nx)));
+            const __m256d cj = _mm256_min_pd(_mm256_max_pd(_mm256_floor_pd(fj), border),
+                                             _mm256_set1_pd(static_cast<double>(e[q].ny)));
+            // (cj + 1)(nx + 2) + ci + 1 in doubles: small integers, exact
+            const __m128i idx = _mm256_cvttpd_epi32(_mm256_add_pd(
+                _mm256_mul_pd(_mm256_add_pd(cj, vone), _mm256_set1_pd(e[q].nx + 2.0)),
+                _mm256_add_pd(ci, vone)));
+            const __m256d v = _mm256_mask_i32gather_pd(_mm256_setzero_pd(), e[q].pad, idx, all, 8);
+            tau = _mm256_add_pd(tau, _mm256_mul_pd(_mm256_set1_pd(e[q].weight), v));
+        }
+        _mm256_storeu_pd(t + a, tau);
+    }
+    return a;
+}
+
+// padded_rows_avx2 eight columns at a time, on a CPU with AVX-512 (have_avx512: the same
+// operations in each lane, so the same bits).
+template <class Source>
+__attribute__((target("avx512f,avx512vl"))) int padded_rows_avx512(const Source* e,
+                                                                   std::size_t nsrc, double* t,
+                                                                   double gu0, double gv0,
+                                                                   double du, double dv, int cs,
+                                                                   int ce) {
+    const __m512d vgu0 = _mm512_set1_pd(gu0), vgv0 = _mm512_set1_pd(gv0);
+    const __m512d vdu = _mm512_set1_pd(du), vdv = _mm512_set1_pd(dv);
+    const __m512d border = _mm512_set1_pd(-1.0), vone = _mm512_set1_pd(1.0);
+    const __m256i lane = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    int a = cs;
+    for (; a + 8 <= ce; a += 8) {
+        const __m512d va = _mm512_cvtepi32_pd(_mm256_add_epi32(_mm256_set1_epi32(a), lane));
+        const __m512d gu = _mm512_add_pd(vgu0, _mm512_mul_pd(va, vdu));
+        const __m512d gv = _mm512_add_pd(vgv0, _mm512_mul_pd(va, vdv));
+        __m512d tau = _mm512_setzero_pd();
+        for (std::size_t q = 0; q < nsrc; ++q) {
+            const __m512d inv = _mm512_set1_pd(e[q].inv);
+            const __m512d fi = _mm512_add_pd(_mm512_mul_pd(gu, inv), _mm512_set1_pd(e[q].hx));
+            const __m512d fj = _mm512_add_pd(_mm512_mul_pd(gv, inv), _mm512_set1_pd(e[q].hy));
+            constexpr int kFloor = _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC;
+            const __m512d ci =
+                _mm512_min_pd(_mm512_max_pd(_mm512_roundscale_pd(fi, kFloor), border),
+                              _mm512_set1_pd(static_cast<double>(e[q].nx)));
+            const __m512d cj =
+                _mm512_min_pd(_mm512_max_pd(_mm512_roundscale_pd(fj, kFloor), border),
+                              _mm512_set1_pd(static_cast<double>(e[q].ny)));
+            const __m256i idx = _mm512_cvttpd_epi32(_mm512_add_pd(
+                _mm512_mul_pd(_mm512_add_pd(cj, vone), _mm512_set1_pd(e[q].nx + 2.0)),
+                _mm512_add_pd(ci, vone)));
+            const __m512d v = _mm512_i32gather_pd(idx, e[q].pad, 8);
+            tau = _mm512_add_pd(tau, _mm512_mul_pd(_mm512_set1_pd(e[q].weight), v));
+        }
+        _mm512_storeu_pd(t + a, tau);
+    }
+    return a;
+}
+
 // The part of a chamfer pass along one envelope row that reads the rows already done: for
 // c in [0, n) as far as whole groups of four go, e[c] = max(e[c], e[c + Sign off[k]] - drop[k]),
 // k = 1..7 (see lay_footprint); returns the first column left. The same subtractions, and
@@ -779,6 +919,76 @@ __attribute__((target("avx2"))) int chamfer_row_avx2(double* e, int n, const std
         _mm256_storeu_pd(e + c, v);
     }
     return c;
+}
+
+// running_max (the same-row part of a chamfer pass) along a row of n cells from e[0] in steps
+// of Step: four cells at a time it tests, from the values as they are, whether any of them is
+// raised by the one before it; a group with none is skipped (each of its cells keeps its value
+// since the one before it kept its own), and from the first raised cell the dependent chain is
+// followed one cell at a time as in running_max. The same comparisons and subtractions, so the
+// same values.
+template <int Step>
+__attribute__((target("avx2"))) void running_max_avx2(double* e, int n, double drop) {
+    const __m256d vdrop = _mm256_set1_pd(drop);
+    for (int c = 0; c < n;) {
+        if (c + 4 <= n) {
+            // the group's cells in address order, and the cells before them in the pass
+            const double* g = Step > 0 ? e + c : e - (c + 3);
+            const __m256d cur = _mm256_loadu_pd(g), before = _mm256_loadu_pd(g - Step);
+            const int m = _mm256_movemask_pd(
+                _mm256_cmp_pd(cur, _mm256_sub_pd(before, vdrop), _CMP_LT_OQ));
+            if (m == 0) {
+                c += 4;
+                continue;
+            }
+            c += Step > 0 ? __builtin_ctz(static_cast<unsigned>(m))
+                          : __builtin_clz(static_cast<unsigned>(m)) - 28;
+        }
+        double* x = e + static_cast<std::ptrdiff_t>(c) * Step;
+        if (!(x[0] < x[-Step] - drop)) {
+            ++c;
+            continue;
+        }
+        double run = x[-Step] - drop;
+        x[0] = run;
+        for (++c; c < n; ++c) {
+            double* y = e + static_cast<std::ptrdiff_t>(c) * Step;
+            const double u = run - drop;
+            if (!(y[0] < u)) break;
+            run = u;
+            y[0] = run;
+        }
+        ++c;  // cell c was not raised (or c == n)
+    }
+}
+
+// The lower faces of the cells [lo, hi) of an envelope row e (surface hl), written over e:
+// the selection of lay_footprint's loop (see there) four cells at a time, the same operations
+// in each lane (the wedge's division included), so the same values.
+__attribute__((target("avx2"))) void bottoms_row_avx2(const double* hl, double* e, int lo,
+                                                      int hi, double dc, double half) {
+    const double q = 4 * half;
+    const __m256d vdc = _mm256_set1_pd(dc), vhalf = _mm256_set1_pd(half),
+                  vnhalf = _mm256_set1_pd(-half), vq = _mm256_set1_pd(q);
+    int c = lo;
+    for (; c + 4 <= hi; c += 4) {
+        const __m256d h = _mm256_loadu_pd(hl + c), ev = _mm256_loadu_pd(e + c);
+        const __m256d self = _mm256_add_pd(_mm256_sub_pd(h, vdc), vhalf);
+        const __m256d g = _mm256_sub_pd(ev, h);
+        const __m256d gh = _mm256_add_pd(g, vhalf);
+        const __m256d wedge = _mm256_div_pd(_mm256_mul_pd(gh, gh), vq);
+        const __m256d raised =
+            _mm256_add_pd(h, _mm256_blendv_pd(wedge, g, _mm256_cmp_pd(g, vhalf, _CMP_GE_OQ)));
+        const __m256d take = _mm256_and_pd(_mm256_cmp_pd(ev, self, _CMP_GT_OQ),
+                                           _mm256_cmp_pd(g, vnhalf, _CMP_GT_OQ));
+        _mm256_storeu_pd(e + c, _mm256_blendv_pd(h, raised, take));
+    }
+    for (; c < hi; ++c) {
+        const double h = hl[c], self = h - dc + half, g = e[c] - h;
+        const double wedge = (g + half) * (g + half) / q;
+        const double raised = h + (g >= half ? g : wedge);
+        e[c] = e[c] > self && g > -half ? raised : h;
+    }
 }
 }  // namespace
 #endif
@@ -812,6 +1022,75 @@ Coating::map_tau_body(Window& w, const MapFrame& f, int b0, int b1, int a0, int 
     // inside its rectangle form one span of the row (map_span), so the inner loops have no
     // branch. The maps are added in the same order in every cell.
     const double rx0 = (w.i0 + 0.5) * dx - f.x, du = c * dx, dv = -s * dx;
+    // Every map padded (pad_maps): each row in one loop over all the maps, outside a map its
+    // zero border (the same sums: + 0 leaves them as they are).
+    bool padded = !f.src.empty();
+    for (const MapFrame::Source& e : f.src) padded = padded && e.pad != nullptr;
+    const bool sums = w.want_sums && b0 == 0 && b1 == w.h && a0 == 0 && a1 == w.w;
+    w.want_sums = w.sums = false;
+    if (padded) {
+        const MapFrame::Source* e = f.src.data();
+        const std::size_t nsrc = f.src.size();
+        // map_thickness's sums, as it makes them (row by row, in column order)
+        const double inf = std::numeric_limits<double>::infinity();
+        double tau_sum = 0, hmin = inf, hmax = -inf;
+        int cells = 0;
+#if SPSIM_DEPOSIT_AVX2
+        const bool wide = simd_ && have_avx512();
+#endif
+        for (int b = b0; b < b1; ++b) {
+            const int lo = std::max(w.lo[b], a0), hi = std::min(w.hi[b], a1);
+            if (hi <= lo) continue;
+            const std::size_t n0 = static_cast<std::size_t>(b) * w.w;
+            double* t = &w.t[n0];
+            const double ry = (w.j0 + b + 0.5) * dx - f.y;
+            const double gu0 = c * rx0 + s * ry, gv0 = -s * rx0 + c * ry;  // at a = 0 [m]
+            int a = lo;
+#if SPSIM_DEPOSIT_AVX2
+            if (simd_ && wide) a = padded_rows_avx512(e, nsrc, t, gu0, gv0, du, dv, a, hi);
+            if (simd_) a = padded_rows_avx2(e, nsrc, t, gu0, gv0, du, dv, a, hi);
+#endif
+            for (; a < hi; ++a) {
+                const double gu = gu0 + a * du, gv = gv0 + a * dv;  // [m]
+                double tau = 0;
+                for (std::size_t q = 0; q < nsrc; ++q) {
+                    const double fi = gu * e[q].inv + e[q].hx, fj = gv * e[q].inv + e[q].hy;
+                    // floor, not truncation: -1 (the border) for a centre left of the map
+                    const double ci = std::min(std::max(std::floor(fi), -1.0),
+                                               static_cast<double>(e[q].nx)),
+                                 cj = std::min(std::max(std::floor(fj), -1.0),
+                                               static_cast<double>(e[q].ny));
+                    tau += e[q].weight *
+                           e[q].pad[static_cast<std::size_t>(static_cast<int>(cj) + 1) *
+                                        static_cast<std::size_t>(e[q].nx + 2) +
+                                    static_cast<std::size_t>(static_cast<int>(ci) + 1)];
+                }
+                t[a] = tau;
+            }
+            std::uint8_t* in = &w.in[n0];
+            if (sums) {
+                const double* hl = &w.hl[n0];
+                for (a = lo; a < hi; ++a) {
+                    const bool on = t[a] > 0;
+                    in[a] = on ? 1 : 0;
+                    cells += on ? 1 : 0;
+                    tau_sum += t[a];
+                    hmin = std::min(hmin, on ? hl[a] : inf);
+                    hmax = std::max(hmax, on ? hl[a] : -inf);
+                }
+            } else {
+                for (a = lo; a < hi; ++a) in[a] = t[a] > 0 ? 1 : 0;
+            }
+        }
+        if (sums) {
+            w.sums = true;
+            w.cells = cells;
+            w.tau_sum = tau_sum;
+            w.hmin = hmin;
+            w.hmax = hmax;
+        }
+        return;
+    }
     for (int b = b0; b < b1; ++b) {
         const int lo = std::max(w.lo[b], a0), hi = std::min(w.hi[b], a1);
         if (hi <= lo) continue;
@@ -892,16 +1171,38 @@ Coating::map_tau_body(Window& w, const MapFrame& f, int b0, int b1, int a0, int 
 
 double Coating::map_thickness(Window& w, const MapFrame& f, double volume, std::int32_t& single,
                               int& cells_out) const {
+    w.want_sums = true;
     map_tau(w, f, 0, w.h, 0, w.w);
     double tau_sum = 0;
     int cells = 0;
-    for (int b = 0; b < w.h; ++b) {
+    // (with the range of the surface under the cells of the map, for lay_footprint)
+    double hmin = std::numeric_limits<double>::infinity(), hmax = -hmin;
+    const double inf = std::numeric_limits<double>::infinity();
+    const bool made = w.sums;  // by map_tau
+    w.sums = false;
+    if (made) {
+        tau_sum = w.tau_sum;
+        cells = w.cells;
+        hmin = w.hmin;
+        hmax = w.hmax;
+    }
+    for (int b = 0; b < w.h && !made; ++b) {
         const std::size_t n0 = static_cast<std::size_t>(b) * w.w;
+        const double* t = &w.t[n0];
+        const double* hl = &w.hl[n0];
+        const std::uint8_t* in = &w.in[n0];
         for (int a = w.lo[b]; a < w.hi[b]; ++a) {
-            cells += w.in[n0 + a];
-            tau_sum += w.t[n0 + a];
+            cells += in[a];
+            tau_sum += t[a];
+            // (in[a] is t[a] > 0: selected without a branch)
+            hmin = std::min(hmin, t[a] > 0 ? hl[a] : inf);
+            hmax = std::max(hmax, t[a] > 0 ? hl[a] : -inf);
         }
     }
+    w.range = cells > 0;
+    w.cells = cells;
+    w.hmin = hmin;
+    w.hmax = hmax;
     single = -1;
     if (cells == 0) {
         // Smaller than a cell (no cell centre under the map): the volume on the nearest cell.
@@ -980,15 +1281,22 @@ Coating::lay_footprint_body(Window& w, Sums& sums, double t, bool per_cell, std:
                             std::uint32_t index, double factor) {
     double hmin = std::numeric_limits<double>::infinity(), hmax = -hmin;
     int cells = 0;
-    for (int b = 0; b < w.h; ++b) {
-        const std::size_t n0 = static_cast<std::size_t>(b) * w.w;
-        for (int c = w.lo[b]; c < w.hi[b]; ++c)
-            if (!per_cell || w.in[n0 + c]) {
-                ++cells;
-                hmin = std::min(hmin, w.hl[n0 + c]);
-                hmax = std::max(hmax, w.hl[n0 + c]);
-            }
+    if (per_cell && w.range) {  // found by map_thickness
+        hmin = w.hmin;
+        hmax = w.hmax;
+        cells = w.cells;
+    } else {
+        for (int b = 0; b < w.h; ++b) {
+            const std::size_t n0 = static_cast<std::size_t>(b) * w.w;
+            for (int c = w.lo[b]; c < w.hi[b]; ++c)
+                if (!per_cell || w.in[n0 + c]) {
+                    ++cells;
+                    hmin = std::min(hmin, w.hl[n0 + c]);
+                    hmax = std::max(hmax, w.hl[n0 + c]);
+                }
+        }
     }
+    w.range = false;
     const BridgingRule& br = opt_.bridging;
     const double dc = br.critical_step_ratio * t + br.critical_step;
 
@@ -1001,7 +1309,10 @@ Coating::lay_footprint_body(Window& w, Sums& sums, double t, bool per_cell, std:
     const int pw = w.w + 2 * kPad;
     if (bridging) {
         const double ninf = -std::numeric_limits<double>::infinity();
-        w.env.assign(static_cast<std::size_t>(pw) * (w.h + 2 * kPad), ninf);
+        // (each cell written once: −∞ outside the footprint and in the border)
+        w.env.resize(static_cast<std::size_t>(pw) * (w.h + 2 * kPad));
+        std::fill(w.env.begin(), w.env.begin() + static_cast<std::ptrdiff_t>(kPad) * pw, ninf);
+        std::fill(w.env.end() - static_cast<std::ptrdiff_t>(kPad) * pw, w.env.end(), ninf);
         // A cell's surface reaches half a cell towards its neighbours, so distances are counted
         // from the cell edge: sources start s dx / 2 higher, and a cell's own value (which
         // would come out the same) never raises it.
@@ -1015,8 +1326,11 @@ Coating::lay_footprint_body(Window& w, Sums& sums, double t, bool per_cell, std:
         for (int b = 0; b < w.h; ++b) {
             double* e = &w.env[static_cast<std::size_t>(b + kPad) * pw + kPad];
             const std::size_t n0 = static_cast<std::size_t>(b) * w.w;
-            for (int c = w.lo[b]; c < w.hi[b]; ++c)
-                if (!per_cell || w.in[n0 + c]) e[c] = w.hl[n0 + c] - dc + half;
+            const int lo = w.lo[b], hi = std::max(w.lo[b], w.hi[b]);
+            std::fill(e - kPad, e + lo, ninf);
+            for (int c = lo; c < hi; ++c)
+                e[c] = !per_cell || w.in[n0 + c] ? w.hl[n0 + c] - dc + half : ninf;
+            std::fill(e + hi, e + w.w + kPad, ninf);
         }
         // Each pass: first the mask offsets in rows already done (independent along the row,
         // vectorizable), then the one in the same row as a running maximum. Maxima are exact,
@@ -1036,6 +1350,12 @@ Coating::lay_footprint_body(Window& w, Sums& sums, double t, bool per_cell, std:
                 }
                 e[c] = v;
             }
+#if SPSIM_DEPOSIT_AVX2
+            if (simd_) {
+                running_max_avx2<+1>(e, w.w, drop[0]);
+                continue;
+            }
+#endif
             running_max(e, w.w, 1, drop[0]);
         }
         for (int b = w.h - 1; b >= 0; --b) {  // backward raster pass (mirrored mask)
@@ -1052,22 +1372,34 @@ Coating::lay_footprint_body(Window& w, Sums& sums, double t, bool per_cell, std:
                 }
                 e[c] = v;
             }
+#if SPSIM_DEPOSIT_AVX2
+            if (simd_) {
+                running_max_avx2<-1>(e + (w.w - 1), w.w, drop[0]);
+                continue;
+            }
+#endif
             running_max(e + (w.w - 1), w.w, -1, drop[0]);
         }
     }
     StampResult r;
     r.cells = cells;
     Layer layer(*this, sums, arrival, index);
+    // AVX2: the lower faces of each row first, four cells at a time, over its envelope row
+    const bool bottoms = SPSIM_DEPOSIT_AVX2 && simd_ && bridging;
     for (int b = 0; b < w.h; ++b) {
         const int j = w.row[b];
-        const double* e =
-            bridging ? &w.env[static_cast<std::size_t>(b + kPad) * pw + kPad] : nullptr;
+        double* e = bridging ? &w.env[static_cast<std::size_t>(b + kPad) * pw + kPad] : nullptr;
         const std::size_t n0 = static_cast<std::size_t>(b) * w.w;
+#if SPSIM_DEPOSIT_AVX2
+        if (bottoms) bottoms_row_avx2(&w.hl[n0], e, w.lo[b], w.hi[b], dc, half);
+#endif
         for (int c = w.lo[b]; c < w.hi[b]; ++c) {
             const std::size_t n = n0 + c;
             if (per_cell && !w.in[n]) continue;
             double bottom = w.hl[n];
-            if (bridging) {
+            if (bottoms) {
+                bottom = e[c];
+            } else if (bridging) {
                 const double self = w.hl[n] - dc + half;
                 // Sub-cell wedge: the sheet's face falls with slope s across the cell, from
                 // e + s dx/2 on its source side to e − s dx/2, so the cell's mean void is
@@ -1142,6 +1474,7 @@ void Coating::stamp_all(const std::vector<Placement>& splats, std::size_t begin,
                         int threads, const LibraryBlends* blends) {
     if (tiled() && laid_.size() < end) laid_.resize(end);
     next_index_ = std::max<std::uint32_t>(next_index_, static_cast<std::uint32_t>(end));
+    if (blends && blends->lookup) pad_maps(*blends->lookup);
     const int nx = surface_.nx, ny = surface_.ny;
     // Strips of at least 64 cells; one thread lays the splats of one strip.
     const int strips = std::max(1, std::min(threads, nx / 64));
@@ -1190,7 +1523,8 @@ void Coating::stamp_all(const std::vector<Placement>& splats, std::size_t begin,
     const double budget = static_cast<double>(nx) * ny / 16.0;
     std::vector<std::vector<std::size_t>> list_a(strips), list_b(strips);
     std::vector<std::size_t> list_c;
-    std::vector<Sums> part(strips);
+    if (static_cast<int>(parts_.size()) < strips) parts_.resize(strips);
+    std::vector<Sums>& part = parts_;
     std::exception_ptr error;
     // Critical path (thread CPU): the serial parts on this thread and, per parallel phase, the
     // slowest strip.
@@ -1217,7 +1551,7 @@ void Coating::stamp_all(const std::vector<Placement>& splats, std::size_t begin,
         mark = thread_cpu_seconds();
         if (error) std::rethrow_exception(error);
         for (auto& p : part) {
-            acc_.add(std::move(p));
+            acc_.add_keeping_runs(std::move(p));
         }
     };
     for (std::size_t k0 = begin; k0 < end;) {
@@ -1385,6 +1719,7 @@ RecordSummary Coating::summarize_record(const std::vector<Placement>& splats, in
         throw NumericalError("tiled voxel record", "the splats laid, in the order laid",
                              std::to_string(splats.size()) + " splats given, " +
                                  std::to_string(laid_.size()) + " laid");
+    if (blends && blends->lookup) pad_maps(*blends->lookup);
     PhaseClock clock(out.phases);
     const int ts = opt_.tile_cells;
     const int ntx = (nx + ts - 1) / ts, nty = (ny + ts - 1) / ts;
@@ -1657,6 +1992,13 @@ RecordSummary Coating::tallied_record(int threads, const RecordRequest& req) {
         decltype(tally_)().swap(tally_);
     }
     clock.lap("open runs");
+    // (the blocks the strips' threads of stamp_all were filling, with the coating's)
+    for (Sums& p : parts_)
+        if (!p.runs.empty()) {
+            p.runs.shrink_to_fit();
+            acc_.run_blocks.push_back(std::move(p.runs));
+            p.runs = {};
+        }
     std::size_t total = acc_.runs.size();
     for (const auto& b : acc_.run_blocks) total += b.size();
     for (const Sums& o : open) {

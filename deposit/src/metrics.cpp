@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace spsim::deposit {
 
@@ -31,10 +32,24 @@ CoverageSample measure(const Coating& c, double time, std::int64_t splats, doubl
 
 std::vector<double> count_distribution(const Coating& c) {
     const auto& cnt = c.count();
-    const std::uint32_t kmax = cnt.empty() ? 0 : *std::max_element(cnt.begin(), cnt.end());
+    const std::ptrdiff_t n = static_cast<std::ptrdiff_t>(cnt.size());
+    // Histogram on the threads, each its own, added up (integer counts: the same for any
+    // thread count, and the same doubles as counting one by one).
+    std::uint32_t kmax = 0;
+#pragma omp parallel for reduction(max : kmax) schedule(static)
+    for (std::ptrdiff_t q = 0; q < n; ++q) kmax = std::max<std::uint32_t>(kmax, cnt[q]);
+    std::vector<std::uint64_t> hist(kmax + 1, 0);
+#pragma omp parallel
+    {
+        std::vector<std::uint64_t> mine(kmax + 1, 0);
+#pragma omp for schedule(static)
+        for (std::ptrdiff_t q = 0; q < n; ++q) ++mine[cnt[q]];
+#pragma omp critical(spsim_deposit_count_distribution)
+        for (std::size_t k = 0; k <= kmax; ++k) hist[k] += mine[k];
+    }
     std::vector<double> p(kmax + 1, 0.0);
-    for (std::uint32_t k : cnt) p[k] += 1.0;
-    for (double& v : p) v /= static_cast<double>(cnt.size());
+    for (std::size_t k = 0; k <= kmax; ++k)
+        p[k] = static_cast<double>(hist[k]) / static_cast<double>(cnt.size());
     return p;
 }
 

@@ -232,6 +232,11 @@ TEST(DepositLibrary, Avx2KernelsLayTheSameBits) {
     for (double d : lib.diameters)
         for (double v : lib.velocities)
             lib.entries.push_back(entry(d, v, 3200, 573, 2.5 + d / 1e-6 + v / 200, 40, true));
+    // two maps thick up to their edges (their rectangle's border, not only a disc inside it,
+    // is then laid: where the padded and the span sampling differ if either is wrong)
+    for (std::size_t k : {std::size_t{1}, std::size_t{2}})
+        for (double& t : lib.entries[k].outcome.map.thickness)
+            if (t == 0) t = 0.1;
     const splats::SplatLookup look(lib, "four.h5");
     LibraryBlends blends;
     blends.lookup = &look;
@@ -257,30 +262,38 @@ TEST(DepositLibrary, Avx2KernelsLayTheSameBits) {
     std::size_t four = 0;
     for (const Placement& p : ps) four += p.blend_count == 4;
     ASSERT_GT(four, ps.size() / 2);  // most splats blend four maps
-    CoatingOptions on, off;
-    off.simd = false;
-    Coating a(field, on), b(field, off);
-    a.stamp_all(ps, 0, ps.size(), 1, &blends);
-    b.stamp_all(ps, 0, ps.size(), 1, &blends);
-    std::size_t differ = 0;
-    for (std::size_t c = 0; c < a.surface().h.size(); ++c)
-        differ += a.surface().h[c] != b.surface().h[c];
-    std::printf(
-        "AVX2 vs portable: %zu of %zu heights differ; void volume %.17g / %.17g m^3, "
-        "solid voxels %llu / %llu, void voxels %llu / %llu\n",
-        differ, a.surface().h.size(), a.void_volume(), b.void_volume(),
-        static_cast<unsigned long long>(a.voxels()->solid_voxels()),
-        static_cast<unsigned long long>(b.voxels()->solid_voxels()),
-        static_cast<unsigned long long>(a.voxels()->void_voxels()),
-        static_cast<unsigned long long>(b.voxels()->void_voxels()));
-    ASSERT_GT(b.void_volume(), 0.0);  // bridged: the envelope mattered
-    EXPECT_EQ(differ, 0u);
-    EXPECT_EQ(a.top(), b.top());
-    EXPECT_EQ(a.void_volume(), b.void_volume());
-    EXPECT_EQ(a.solid_volume(), b.solid_volume());
-    EXPECT_EQ(a.voxels()->solid_voxels(), b.voxels()->solid_voxels());
-    EXPECT_EQ(a.voxels()->void_voxels(), b.voxels()->void_voxels());
-    EXPECT_EQ(a.voxels()->pores().volumes, b.voxels()->pores().volumes);
+    // AVX2 and portable code, each with the padded maps (one loop over all maps of a row)
+    // and with the span of each map found (CoatingOptions::padded_maps = false)
+    CoatingOptions on, off, on_spans, off_spans;
+    off.simd = off_spans.simd = false;
+    on_spans.padded_maps = off_spans.padded_maps = false;
+    Coating a(field, on), b(field, off), c(field, on_spans), d(field, off_spans);
+    for (Coating* x : {&a, &b, &c, &d}) x->stamp_all(ps, 0, ps.size(), 1, &blends);
+    auto same = [](const Coating& x, const Coating& y, const char* what) {
+        std::size_t differ = 0;
+        for (std::size_t k = 0; k < x.surface().h.size(); ++k)
+            differ += x.surface().h[k] != y.surface().h[k];
+        std::printf(
+            "%s: %zu of %zu heights differ; void volume %.17g / %.17g m^3, "
+            "solid voxels %llu / %llu, void voxels %llu / %llu\n",
+            what, differ, x.surface().h.size(), x.void_volume(), y.void_volume(),
+            static_cast<unsigned long long>(x.voxels()->solid_voxels()),
+            static_cast<unsigned long long>(y.voxels()->solid_voxels()),
+            static_cast<unsigned long long>(x.voxels()->void_voxels()),
+            static_cast<unsigned long long>(y.voxels()->void_voxels()));
+        ASSERT_GT(y.void_volume(), 0.0);  // bridged: the envelope mattered
+        EXPECT_EQ(differ, 0u) << what;
+        EXPECT_EQ(x.top(), y.top()) << what;
+        EXPECT_EQ(x.void_volume(), y.void_volume()) << what;
+        EXPECT_EQ(x.solid_volume(), y.solid_volume()) << what;
+        EXPECT_EQ(x.voxels()->solid_voxels(), y.voxels()->solid_voxels()) << what;
+        EXPECT_EQ(x.voxels()->void_voxels(), y.voxels()->void_voxels()) << what;
+        EXPECT_EQ(x.voxels()->pores().volumes, y.voxels()->pores().volumes) << what;
+    };
+    same(a, b, "AVX2 vs portable");
+    same(c, d, "AVX2 vs portable, map spans");
+    same(a, c, "AVX2, padded maps vs map spans");
+    same(b, d, "portable, padded maps vs map spans");
 }
 
 TEST(DepositLibrary, OutsideTheGridIsAnErrorOrAnAnalyticDisc) {

@@ -48,6 +48,7 @@ class Table;
 }
 namespace spsim::splats {
 class SplatLookup;
+struct SplatLibrary;
 struct Blend;
 struct ThicknessMap;
 }  // namespace spsim::splats
@@ -92,6 +93,10 @@ struct CoatingOptions {
     //! (Coating::simd_available()); it gives the same bits as the portable code (a switch for
     //! the test that checks so). Not a scene key.
     bool simd = true;
+    //! Sample the library maps through copies with a zero border (Coating::pad_maps): the
+    //! same bits as finding each map's span on a row (a switch for the test that checks so).
+    //! Not a scene key.
+    bool padded_maps = true;
 };
 
 //! What summarize_record should produce besides the counts and pores.
@@ -265,6 +270,16 @@ private:
         std::vector<int> lo, hi;       // footprint span of each row
         std::vector<std::uint8_t> in;  // library map: the span cells the map covers
         std::vector<double> hl, env, t;
+        // Set by map_thickness for the next lay_footprint (which then skips its own pass):
+        // the footprint cells (w.in) and their lowest and highest surface.
+        bool range = false;
+        int cells = 0;
+        double hmin = 0.0, hmax = 0.0;
+        // map_thickness asks map_tau for the footprint's sums (want_sums); `sums` says it
+        // made them (in its loop over all maps): cells, hmin, hmax and tau_sum (the map
+        // thickness / d summed row by row in column order)
+        bool want_sums = false, sums = false;
+        double tau_sum = 0.0;
     };
     // What the tiled replay needs to recompute a splat's laid thickness on a part of its
     // footprint: the factor found on the whole footprint while laying.
@@ -290,14 +305,25 @@ private:
         std::uint64_t solid_voxels = 0, void_voxels = 0;
         std::vector<std::vector<VoidRun>> run_blocks;
         std::vector<VoidRun> runs;
-        static constexpr std::size_t kRunBlock = std::size_t{1} << 16;
+        // 12 MiB blocks, asked for in huge pages (reserve_block): a page fault per 2 MiB
+        static constexpr std::size_t kRunBlock = std::size_t{1} << 20;
+        static void reserve_block(std::vector<VoidRun>& v);
         void add_run(const VoidRun& r) {
-            if (runs.capacity() == 0) runs.reserve(kRunBlock);
+            if (runs.capacity() == 0) reserve_block(runs);
             runs.push_back(r);
             if (runs.size() == kRunBlock) {
                 run_blocks.push_back(std::move(runs));
                 runs = {};
             }
+        }
+        // Adds o to these sums and clears it, but for the block of void runs o is filling,
+        // which o keeps (a thread's sums go on filling it in the next parallel phase; the
+        // runs are sorted before they are used, so where they are kept does not matter).
+        void add_keeping_runs(Sums&& o) {
+            std::vector<VoidRun> open = std::move(o.runs);
+            o.runs = {};
+            add(std::move(o));
+            o.runs = std::move(open);
         }
         void add(Sums&& o) {
             covered += o.covered;
@@ -325,6 +351,9 @@ private:
             double inv, hx, hy, weight;
             const splats::ThicknessMap* revolved;  // 2D profile: splats::sample_map
             double ru, rv;  // 1 / index step along a window row (0: none)
+            // the map with a border of one zero cell (see pad_maps; nullptr: none), nx + 2
+            // wide
+            const double* pad = nullptr;
         };
         std::vector<Source> src;
         double x = 0, y = 0, diameter = 0, c = 1, s = 0;
@@ -336,6 +365,11 @@ private:
     void gather(Window& w, double x, double y, double r, bool heights = true) const;
     void gather_body(Window& w, double x, double y, double r, bool heights) const;
     void gather_avx2(Window& w, double x, double y, double r, bool heights) const;
+    // The library's maps with a border of one zero cell (padded_), for map_tau: a cell centre
+    // outside a map samples the border (its index clamped to it), which adds the same +0 as
+    // leaving the map out, so the maps of a blend are summed over the whole row in one loop
+    // without finding the span of each. Made once per library, before any thread reads it.
+    void pad_maps(const splats::SplatLookup& lookup);
     void map_frame(MapFrame& f, const Placement& p, const splats::SplatLookup& lookup,
                    const std::uint32_t* entries, const double* weights) const;
     // w.t = blended map thickness / d (tau) and w.in = tau > 0 on the footprint cells of window
@@ -434,8 +468,13 @@ private:
     Sums acc_;
     std::uint64_t deferred_ = 0;
     double lay_critical_s_ = 0.0, lay_thread_s_ = 0.0;
+    // stamp_all: the running sums of each strip's thread (their blocks of void runs being
+    // filled kept from call to call; see Sums::add_keeping_runs and tallied_record)
+    std::vector<Sums> parts_;
     std::vector<Window> windows_{1};
     std::vector<MapFrame> frames_{1};
+    std::vector<std::vector<double>> padded_;           // pad_maps: by library entry
+    const splats::SplatLibrary* padded_for_ = nullptr;  // the library padded_ holds
     std::vector<Laid> laid_;        // tiled record: per splat laid, see Laid
     std::uint32_t next_index_ = 0;  // splats laid so far
     std::uint32_t tiles_x_ = 0;     // tiled record: tiles along x
