@@ -16,6 +16,7 @@
 #include "spsim/core/constants.hpp"
 #include "spsim/core/errors.hpp"
 #include "spsim/core/materials.hpp"
+#include "spsim/core/rng.hpp"
 #include "spsim/impact/cases.hpp"
 
 namespace spsim::impact {
@@ -129,6 +130,9 @@ struct StaticDrop {
     double final_speed = 0;     //!< largest speed at the end / capillary speed √(σ/(ρR)) [1]
     std::vector<double> r, p;   //!< P_N(r) profile
     std::vector<double> dp_blocks;  //!< dp_virial of each block of the averaging time [Pa]
+    //! at the end, per ring of R/10: mean continuity and summation density − 1, EOS pressure,
+    //! cohesion virial pressure, all-pair virial pressure of the particles (over (Dim − 1) σ/R)
+    std::string radial;
 };
 
 // contact angles: within 10 degrees of the thesis' values (its figure 3.6 gives the angles to the
@@ -166,6 +170,58 @@ constexpr double kAveragedFrom = 4.0;
 // half of the run only.
 constexpr double kAveragedFrom2d = 10.0;
 constexpr int kBlocks = 4;
+// Quasi-static start (issue 3): if > 0, the pair cohesion S_ij is ramped from 0 to its value over
+// this many capillary times (surface_tension_tartakovsky2005 key ramp_time, smooth step), so
+// that it loads the lattice slowly (~140 acoustic crossings R/c at 80 particles per diameter
+// over 2) instead of launching a compression wave. Off: measured on the 2D drop (R = 0.2 mm,
+// S_ff x 1.1075, 2 capillary times) it removed the start's transient (max density error 11 % ->
+// 3.6 % at 40 per diameter) but not the error: dp R/sigma 0.696 -> 0.681 at 20, 0.9998 ->
+// 1.0007 at 40, 2.581 -> 3.137 at 80 per diameter. The frozen state is the lattice's own
+// equilibrium, not a frozen wave: at 80 per diameter with the ramp the lattice is still 0.4 %
+// denser at the centre than at 0.7 R (EOS pressure 139 against 116 sigma/R, cohesion -117
+// sigma/R uniform), held by the lattice's shear rigidity.
+constexpr double kRampCapillaryTimes = 0.0;
+// Disordered start (issue 3): if > 0, every particle is displaced from its lattice point by a
+// uniform random offset of up to this fraction of Δx per axis (seed kDisorderSeed), its density
+// set to match the displaced neighbourhood (disorder_start). Off: the disordered drop freezes
+// too, into a realisation-dependent state. Measured in 2D with 2 capillary times of ramp, S_ff x
+// 1.1075, amplitude 0.2, dp R/sigma (plateau) and P_N at the interior's edge (the interior's mean
+// pressure): 20/D 8 seeds, plateau 0.52-0.91, edge 0.643 +- 0.086 (R = 0.2 mm; 0.652 and 0.629
+// at 0.1 and 0.3 mm); 40/D 3 seeds, plateau 0.55/0.55/0.84, edge 0.643/0.564/0.693; 80/D 2
+// seeds, plateau 0.944/0.781, edge 0.650/0.643. The seeds' mean of the edge value is the same
+// within ~4 % over radii and resolutions, the plateau is not: a lead for an ensemble of seeds
+// with the edge estimator, not yet a validation.
+constexpr double kDisorderAmplitude = 0.0;
+constexpr std::uint64_t kDisorderSeed = 1;
+
+// Displaces the fluid particles of `scene` from their lattice points x°_i by a uniform random
+// offset of up to `amplitude` Δx per axis, and sets ρ_i = ρ0 Σ_j m_j W(|x_i − x_j|) /
+// Σ_j m_j W(|x°_i − x°_j|) over the same particles j, so that the equation of state starts from
+// the displaced arrangement's local compression (1 for an undisplaced lattice, at the surface too).
+template <int Dim>
+void disorder_start(Scene<Dim>& scene, double amplitude, double h, KernelType type,
+                    std::uint64_t seed) {
+    using Vec = Eigen::Matrix<double, Dim, 1>;
+    auto& P = scene.particles;
+    const Kernel<Dim> kernel(type, h);
+    const double reach = kernel.support() + 2 * amplitude * scene.spacing;
+    RngStream rng(seed, "static-drop-disorder");
+    const std::vector<Vec> x0(P.x.begin(), P.x.end());
+    for (std::size_t i = 0; i < P.size(); ++i)
+        if (is_fluid(P.kind[i]))
+            for (int a = 0; a < Dim; ++a)
+                P.x[i][a] += amplitude * scene.spacing * rng.uniform(-1, 1);
+    for (std::size_t i = 0; i < P.size(); ++i) {
+        if (!is_fluid(P.kind[i])) continue;
+        double s = 0, s0 = 0;
+        for (std::size_t j = 0; j < P.size(); ++j) {
+            if ((x0[i] - x0[j]).norm() > reach) continue;
+            s += P.mass[j] * kernel.w((P.x[i] - P.x[j]).norm());
+            s0 += P.mass[j] * kernel.w((x0[i] - x0[j]).norm());
+        }
+        P.rho[i] *= s / s0;
+    }
+}
 
 // The 3D and 2D drops share run_static_drop: Young-Laplace Δp = (Dim − 1) σ/R, the virial
 // and cohesion pressures of the interior are the traces of the stress over Dim, the virial
@@ -179,6 +235,9 @@ StaticDrop run_static_drop(const ImpactConfig& base, double radius, int per_diam
     c.side = 2 * radius;
     c.resolution = per_diameter;
     term_of(c, "surface_tension_tartakovsky2005").values["sigma"] = sigma_factor * sigma;
+    if (kRampCapillaryTimes > 0)
+        term_of(c, "surface_tension_tartakovsky2005").values["ramp_time"] =
+            kRampCapillaryTimes * std::sqrt(c.rest_density * radius * radius * radius / sigma);
     // Sound speed from the cohesion, not from the flow: the pair forces hold the bulk under a
     // cohesive (virial) pressure of about 4 σ/h, which the equation of state must carry, so
     // |ρ − ρ0|/ρ0 ≈ 4 σ/(h ρ c²). With c = factor·√(σ/(ρ h)) the compression is the same for
@@ -188,6 +247,11 @@ StaticDrop run_static_drop(const ImpactConfig& base, double radius, int per_diam
     const double h = c.smoothing_ratio * 2 * radius / per_diameter;
     c.reference_speed = std::sqrt(sigma_factor * sigma / (c.rest_density * h));
     Scene<Dim> scene = build_scene<Dim>(c);
+    if (kDisorderAmplitude > 0) {
+        KernelType kt = KernelType::wendland_c2;
+        kernel_from_name(c.kernel, kt);
+        disorder_start(scene, kDisorderAmplitude, h, kt, kDisorderSeed);
+    }
     Solver<Dim> solver = make_solver<Dim>(c, scene);
     solver.initialise();
     const SphMaterial& fluid = solver.materials()[0];
@@ -293,6 +357,42 @@ StaticDrop run_static_drop(const ImpactConfig& base, double radius, int per_diam
     for (const auto& b : blocks) out.dp_blocks.push_back(plateau(b, std::max(b[nr], 1.0)));
     const auto& P = solver.particles();
     const Vec centre = fluid_centroid(P);
+    {  // the interior's state by rings (static_drop_row prints it): where the stress is held
+        StepContext<Dim> ctx{const_cast<ParticleStore<Dim>&>(P), solver.pairs(), kernel,
+                             solver.materials(), dx, solver.time(), solver.step()};
+        cohesion->prepare(ctx);
+        const auto& L = solver.pairs();
+        const int nb = 10;
+        std::vector<double> n(nb, 0), rc(nb, 0), rsum(nb, 0), pe(nb, 0), pc(nb, 0), pt(nb, 0);
+        const double jump = (Dim - 1) * sigma / radius;
+        for (std::size_t i = 0; i < P.size(); ++i) {
+            const int b =
+                std::min(nb - 1, static_cast<int>((P.x[i] - centre).norm() / radius * nb));
+            // summation density Σ_j m_j W_ij (self included), the particle's share of the pair
+            // virials Σ_k x_ij·f_ij / (2 Dim V_i): of the cohesion alone and of every term
+            double rs = P.mass[i] * kernel.w(0.0), wc = 0, wt = 0;
+            for (std::size_t k = L.offset[i]; k < L.offset[i + 1]; ++k) {
+                rs += P.mass[L.j[k]] * L.w[k];
+                wc += L.dx[k].dot(cohesion->pair_force(ctx, i, k));
+                wt += L.dx[k].dot(solver.pair_force(i, k));
+            }
+            const double V = P.mass[i] / P.rho[i];
+            n[b] += 1;
+            rc[b] += P.rho[i] / fluid.rest_density - 1;
+            rsum[b] += rs / fluid.rest_density - 1;
+            pe[b] += P.p[i] / jump;
+            pc[b] += wc / (2 * Dim * V) / jump;
+            pt[b] += wt / (2 * Dim * V) / jump;
+        }
+        std::ostringstream d;
+        d << "  radial r/R: rho_c-1 rho_sum-1 p_eos p_coh p_pairs(all, /jump)\n";
+        for (int b = 0; b < nb; ++b) {
+            const double m = std::max(n[b], 1.0);
+            d << "   " << (b + 0.5) / nb << " n " << n[b] << " " << rc[b] / m << " "
+              << rsum[b] / m << " " << pe[b] / m << " " << pc[b] / m << " " << pt[b] / m << "\n";
+        }
+        out.radial = d.str();
+    }
     double rmax = 0;
     for (std::size_t i = 0; i < P.size(); ++i) rmax = std::max(rmax, (P.x[i] - centre).norm());
     const double req = Dim == 3 ? std::cbrt(3.0 * P.size() * dx * dx * dx / (4 * constants::pi))
@@ -331,6 +431,7 @@ std::string static_drop_row(double radius, int per_diameter, double sigma_factor
     d << "\n  profile r/R:P/jump";
     for (std::size_t q = 0; q < s.r.size(); q += 10)
         d << " " << s.r[q] / radius << ":" << s.p[q] / jump;
+    d << "\n" << s.radial;
     return d.str();
 }
 

@@ -1,5 +1,5 @@
 spsim_add_test(test_impact_unit
-  SOURCES kernels_test.cpp solver_test.cpp config_test.cpp
+  SOURCES kernels_test.cpp solver_test.cpp config_test.cpp surface_tension_ramp_test.cpp
   LIBS spsim_impact
   LABELS unit)
 spsim_add_test(test_impact_validation
