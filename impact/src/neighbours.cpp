@@ -120,6 +120,13 @@ void CellList<Dim>::build(const std::vector<Vec>& x, const Domain<Dim>& domain, 
     sorted_.resize(n);
     std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
     for (std::size_t i = 0; i < n; ++i) sorted_[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+    // the occupied cells, from the particles in cell order (a drop in a large domain leaves
+    // most cells empty: 7000 particles in 186 000 cells in the 3D drop benchmark)
+    occupied_.clear();
+    for (std::size_t s = 0; s < n; ++s) {
+        const std::uint32_t c = cell_of[sorted_[s]];
+        if (occupied_.empty() || occupied_.back() != c) occupied_.push_back(c);
+    }
 }
 
 template <int Dim>
@@ -190,7 +197,6 @@ void CellList<Dim>::candidates(const std::vector<Vec>& x, CandidateList& out,
         !kind && near_fluid_for ? near_fluid_for->data() : nullptr;
     constexpr auto fluid = static_cast<std::uint8_t>(0);  // ParticleKind::fluid
     const std::size_t n = x.size();
-    const std::size_t ncell = start_.size() - 1;
     const double r2max = radius_ * radius_;
     const bool periodic = domain_.any_periodic();
     out.offset.assign(n + 1, 0);
@@ -240,9 +246,10 @@ void CellList<Dim>::candidates(const std::vector<Vec>& x, CandidateList& out,
                 out.offset[i + 1] = used - first;
             }
         };
+        const auto occupied = static_cast<std::ptrdiff_t>(occupied_.size());
 #pragma omp for schedule(dynamic, 16)
-        for (std::size_t c = 0; c < ncell; ++c) {
-            if (start_[c] == start_[c + 1]) continue;
+        for (std::ptrdiff_t q = 0; q < occupied; ++q) {
+            const std::size_t c = occupied_[static_cast<std::size_t>(q)];
             buf.cells.push_back(static_cast<std::uint32_t>(c));
             std::array<std::uint32_t, 27> nb{};
             const int q = neighbour_cells(c, nb);

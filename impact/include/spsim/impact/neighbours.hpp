@@ -213,6 +213,7 @@ private:
     Buffer<std::uint32_t> cell_of_;      // cell of every particle at the last build
     std::vector<std::uint32_t> start_;   // size cells+1
     std::vector<std::uint32_t> sorted_;  // particle indices by cell
+    std::vector<std::uint32_t> occupied_;  // the cells that hold a particle, increasing
 };
 
 extern template class CellList<2>;
