@@ -943,24 +943,28 @@ void register_cases(CaseRegistry& reg) {
         "Pasandideh-Fard 1998",
         "Pasandideh-Fard et al., Int. J. Heat Mass Transfer 41 (1998) 2929 (energy balance with "
         "solidification); experiment Aziz & Chandra, IJHMT 43 (2000) 2841",
-        [] { return validate_tin_solidifying(kTinResolution); }});
+        [] { return validate_tin_solidifying(kTinResolution); },
+        true});
     reg.add(ValidationCase{
         "splat-tin-isothermal", "impact",
         "3D tin drop 2.7 mm, 1 m/s, 240 degC on steel at 240 degC: max spread within 10 % of "
         "Pasandideh-Fard 1996",
         "Pasandideh-Fard et al., Phys. Fluids 8 (1996) 650",
-        [] { return validate_tin_isothermal(kTinResolution); }});
+        [] { return validate_tin_isothermal(kTinResolution); },
+        true});
     reg.add(ValidationCase{
         "splat-tin-free-drop", "impact",
         "3D free tin drop 2.7 mm with the tin cases' flow model: l = 2 oscillation frequency "
         "within 10 % of Lamb's (effective surface tension) and back to a sphere",
         "H. Lamb, Hydrodynamics, 6th ed. (1932), sec. 275 (Rayleigh 1879): w^2 = 8 sigma/(rho R^3)",
-        [] { return validate_tin_free_drop(kTinResolution); }});
+        [] { return validate_tin_free_drop(kTinResolution); },
+        true});
     reg.add(ValidationCase{
         "splat-ysz-velocity", "impact",
         "3D YSZ drops 4 um at 50/100/200 m/s: max spread against Pasandideh-Fard 1998",
         "Pasandideh-Fard et al., IJHMT 41 (1998) 2929; thesis figure 5.11",
-        [] { return validate_ysz_velocity(10); }});
+        [] { return validate_ysz_velocity(10); },
+        true});
     reg.add(ValidationCase{
         "splat-balance", "impact",
         "2D YSZ drop 4 um, 150 m/s, impact to full solidification: mass and energy within 1 %",
@@ -972,19 +976,22 @@ void register_cases(CaseRegistry& reg) {
         "the impact point at 12/16/20 particles per diameter, the finest two within 10 % "
         "(thesis figs 5.12-5.13)",
         "convergence in resolution (the thesis' values are not in the seed text)",
-        [] { return validate_ysz_solidification(3, {12, 16, 20}); }});
+        [] { return validate_ysz_solidification(3, {12, 16, 20}); },
+        true});
     reg.add(ValidationCase{
         "splat-step-table", "impact",
         "2D YSZ drop 6 um, 150 m/s at 2985/3500 K against steps of 0-0.54 um: where voids form "
         "(thesis figs 5.18-5.19)",
         "table only (the thesis' values are not in the seed text); mass conserved",
-        [] { return validate_step_table(2, 50); }});
+        [] { return validate_step_table(2, 50); },
+        true});
     reg.add(ValidationCase{
         "splat-columns", "impact",
         "2D YSZ drops 15/18 um, 250 m/s, 3173 K on ridges 2 um wide every 4 um: filled fraction "
         "of the gaps (thesis figs 5.20-5.26)",
         "table only (the thesis' values are not in the seed text); mass conserved",
-        [] { return validate_columns(2, 30); }});
+        [] { return validate_columns(2, 30); },
+        true});
     reg.add(BenchCase{"impact-ysz-3d",
                       "3D YSZ drop 4 um, 150 m/s, 20 particles per diameter, impact to full "
                       "solidification (target <= 10 min on 2 cores)",

@@ -602,21 +602,24 @@ void register_cases(CaseRegistry& registry) {
         "after calibrating S_ff once, dp R = 2 sigma within 5 %",
         "Young-Laplace dp = 2 sigma/R; virial pressure of Thompson et al., J. Chem. Phys. 81 "
         "(1984) 530 (thesis eq. 3.1, figures 3.2-3.5)",
-        [] { return validate_static_drop(true); }});
+        [] { return validate_static_drop(true); },
+        true});
     registry.add(ValidationCase{
         "sph-static-drop-2d", "impact",
         "static 2D drop, 3 radii x 3 resolutions (20, 40, 80 per diameter): pressure jump by the "
         "virial (thesis eq. 3.1 on circles) after calibrating S_ff once, dp R = sigma within 5 %",
         "Young-Laplace dp = sigma/R (2D); virial pressure of Thompson et al., J. Chem. Phys. 81 "
         "(1984) 530 (thesis eq. 3.1, figures 3.2-3.5)",
-        [] { return validate_static_drop_2d(true); }});
+        [] { return validate_static_drop_2d(true); },
+        true});
     registry.add(ValidationCase{
         "sph-contact-angle-2d", "impact",
         "2D water drops left on a wall as squares, two fluid-wall S_ij: contact angles near 80 "
         "and 160 degrees (circle fitted to the time-averaged surface)",
         "thesis section 3.1, figure 3.6 (80 and 160 degrees); Tartakovsky & Meakin, Phys. Rev. E "
         "72 (2005) 026301",
-        validate_contact_angle});
+        validate_contact_angle,
+        true});
     registry.add(BenchCase{"sph-dambreak-2d",
                            "2D dam break as PySPH dam_break_2d (1 m x 2 m column, 4 m tank, "
                            "dx = 1/33 m, PySPH 0.03 m), 2000 steps. Timed: the stepping loop "

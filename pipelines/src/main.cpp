@@ -45,6 +45,7 @@ struct Args {
     int repeats = 5;
     bool list = false;
     bool json = false;
+    bool quick = false;  // validate: leave out the slow cases
 };
 
 void apply_threads(int threads) {
@@ -87,14 +88,26 @@ int cmd_validate(const Args& a) {
     const CaseRegistry& reg = pipelines::registry();
     if (a.list) {
         for (const auto& c : reg.validation())
-            std::printf("%s\t%s\t%s\n", c.name.c_str(), c.stage.c_str(), c.description.c_str());
+            std::printf("%s\t%s\t%s\t%s\n", c.name.c_str(), c.stage.c_str(),
+                        c.description.c_str(), c.slow ? "slow" : "quick");
         return 0;
     }
     std::vector<const ValidationCase*> cases;
-    if (!a.case_name.empty())
+    if (!a.case_name.empty()) {
         cases.push_back(&reg.validation(a.case_name));
-    else
-        for (const auto& c : reg.validation()) cases.push_back(&c);
+    } else {
+        int slow = 0;
+        for (const auto& c : reg.validation()) {
+            if (c.slow) ++slow;
+            if (!c.slow || !a.quick) cases.push_back(&c);
+        }
+        if (!a.json && slow > 0)
+            log_info(a.quick ? std::to_string(cases.size()) + " cases; " + std::to_string(slow) +
+                                   " slow ones left out (--quick)"
+                             : std::to_string(cases.size()) + " cases, " + std::to_string(slow) +
+                                   " of them slow (minutes to an hour each on two cores; "
+                                   "--quick leaves them out)");
+    }
     nlohmann::json results = nlohmann::json::array();
     std::string details;
     bool all = true;
@@ -260,6 +273,8 @@ int main(int argc, char** argv) {
         "validate", "run the validation cases against their references; writes validation/report.md");
     validate->add_flag("--list", a.list, "list the cases, one per line, name first");
     validate->add_option("--case", a.case_name, "run one case");
+    validate->add_flag("--quick", a.quick,
+                       "leave out the slow cases (4th column of --list; minutes to an hour each)");
     validate->add_flag("--json", a.json, "one JSON object per case on stdout");
     validate->add_option("--out", a.out, "folder of report.md (default validation/)");
     validate->add_option("--threads", a.threads, "OpenMP threads")->check(CLI::Range(1, 1024));

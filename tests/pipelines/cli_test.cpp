@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -245,6 +246,19 @@ TEST(Cli, ValidateListAndJson) {
     ASSERT_EQ(r.code, 0);
     ASSERT_FALSE(r.out.empty());
     const std::string first = r.out.substr(0, r.out.find('\t'));
+    // the 4th column says which cases `--quick` leaves out: the long static-drop grids are slow,
+    // the kernel checks quick
+    std::istringstream lines(r.out);
+    std::map<std::string, std::string> speed;
+    for (std::string line; std::getline(lines, line);) {
+        const auto last = line.rfind('\t');
+        ASSERT_NE(last, std::string::npos) << line;
+        speed[line.substr(0, line.find('\t'))] = line.substr(last + 1);
+    }
+    EXPECT_EQ(speed["sph-static-drop-3d"], "slow");
+    EXPECT_EQ(speed["sph-static-drop-2d"], "slow");
+    EXPECT_EQ(speed["sph-kernels"], "quick");
+    for (const auto& [name, s] : speed) EXPECT_TRUE(s == "slow" || s == "quick") << name << " " << s;
     r = run_cli("validate --case " + first + " --json");
     EXPECT_EQ(r.code, 0) << r.out << r.err;
     const auto j = nlohmann::json::parse(r.out.substr(0, r.out.find('\n')));

@@ -38,6 +38,9 @@ struct ValidationCase {
     std::string description;  //!< one line
     std::string source;       //!< the reference and where it comes from
     std::function<ValidationResult()> run;
+    //! Takes minutes to an hour (its ctest carries the label slow); `spsim validate --quick`
+    //! leaves it out.
+    bool slow = false;
 };
 
 //! One benchmark row (`spsim bench NAME --json` prints one object per row).
