@@ -34,7 +34,7 @@ Solver<Dim>::Solver(SolverSetup<Dim> setup, std::vector<SphMaterial> materials,
                               "particle material index out of range");
     // the skin must leave a periodic axis 3 cells of support + skin
     const double support = kernel_.support();
-    skin_ = std::max(0.0, std::getenv("SKIN") ? std::atof(std::getenv("SKIN")) : setup_.neighbour_skin) * support;
+    skin_ = std::max(0.0, setup_.neighbour_skin) * support;
     for (int d = 0; d < Dim; ++d)
         if (setup_.domain.periodic[d])
             skin_ = std::min(skin_, (setup_.domain.hi[d] - setup_.domain.lo[d]) / 3.0 *
@@ -113,7 +113,7 @@ void Solver<Dim>::update_pairs() {
     // walls next to fluid (Term::needs_boundary_pairs), the hook (heat in the substrate) for all
     const bool fluid_only = !(boundary_pairs_ || hook_pairs_);
     const bool near_fluid = boundary_pairs_ && !hook_pairs_;
-    double t0 = wall_now();
+    const double t0 = wall_now();
     const bool valid = candidates_valid(fluid_only);
     drift_checked_ = false;
     if (!valid) {
