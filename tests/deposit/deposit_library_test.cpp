@@ -64,6 +64,16 @@ SubstrateConfig flat_substrate(double l, double cell) {
     return s;
 }
 
+//! Square columns 4 um wide with 2 um gaps, 2 um deep, on an l x l patch: gaps a splat bridges.
+SubstrateConfig bridged_columns(double l, double cell) {
+    SubstrateConfig s = flat_substrate(l, cell);
+    s.kind = "columns";
+    s.feature_width = 4e-6;
+    s.feature_spacing = 2e-6;
+    s.feature_depth = 2e-6;
+    return s;
+}
+
 Impacts monodisperse(int count, double d, double v, double t, double l) {
     ImpactGeneratorConfig g;
     g.count = count;
@@ -217,11 +227,7 @@ TEST(DepositLibrary, StripsGiveTheCoatingLaidOneByOne) {
 // columns.
 TEST(DepositLibrary, Avx2KernelsLayTheSameBits) {
     if (!Coating::simd_available()) GTEST_SKIP() << "no AVX2 on this CPU: one code path only";
-    SubstrateConfig sub = flat_substrate(48e-6, 0.25e-6);  // 192 x 192 cells
-    sub.kind = "columns";
-    sub.feature_width = 4e-6;
-    sub.feature_spacing = 2e-6;
-    sub.feature_depth = 2e-6;
+    SubstrateConfig sub = bridged_columns(48e-6, 0.25e-6);  // 192 x 192 cells
     const HeightField field = make_substrate(sub, 1);
     splats::SplatLibrary lib;
     lib.diameters = {1e-6, 3e-6};
@@ -334,11 +340,7 @@ TEST(DepositLibrary, OutsideTheGridIsAnErrorOrAnAnalyticDisc) {
 // same pores and the same cut, for library maps, analytic discs and spheres over columns that
 // are bridged, on 1 and 2 threads, with tiles that do and do not divide the patch.
 TEST(DepositTiles, TiledRecordIsTheWholeRecord) {
-    SubstrateConfig sub = flat_substrate(64e-6, 0.25e-6);  // 256 x 256 cells
-    sub.kind = "columns";
-    sub.feature_width = 4e-6;
-    sub.feature_spacing = 2e-6;
-    sub.feature_depth = 2e-6;
+    SubstrateConfig sub = bridged_columns(64e-6, 0.25e-6);  // 256 x 256 cells
     const HeightField field = make_substrate(sub, 1);
     splats::SplatLibrary lib;
     lib.diameters = {2e-6};
@@ -415,11 +417,7 @@ TEST(DepositTiles, TiledRecordIsTheWholeRecord) {
 // whole record: the same solid and void voxels, pores and cut, with bridged discs over columns
 // and cores whose lowest cells are logged.
 TEST(DepositTiles, SplatsSharingAnArrivalKeepTheirOwnLowerFaces) {
-    SubstrateConfig sub = flat_substrate(32e-6, 0.25e-6);  // 128 x 128 cells
-    sub.kind = "columns";
-    sub.feature_width = 4e-6;
-    sub.feature_spacing = 2e-6;
-    sub.feature_depth = 2e-6;
+    SubstrateConfig sub = bridged_columns(32e-6, 0.25e-6);  // 128 x 128 cells
     const HeightField field = make_substrate(sub, 1);
     RngStream rng(3, "test");
     std::vector<Placement> ps;
