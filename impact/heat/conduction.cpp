@@ -1019,9 +1019,6 @@ void ConductionSolver::implicit_step(double dt) {
         }
         im.kdt = im.a;
         im.jac = im.a;
-        im.pattern = true;
-    }
-    if (im.pairs_start.size() != n + 1) {
         // each particle's pairs in increasing k (a counting sort by particle, filled in k
         // order), and the first mirror entry of every pair in the order of the pattern above
         const std::size_t np = pi_.size();
@@ -1047,6 +1044,7 @@ void ConductionSolver::implicit_step(double dt) {
                 used = mirror_start_[i + 1] - mirror_start_[i];
             im.mirror_first[k + 1] = im.mirror_first[k] + used;
         }
+        im.pattern = true;
     }
     Eigen::VectorXd b(nu), ct(nu), mass(nu);
     double* av = im.a.valuePtr();

@@ -318,12 +318,10 @@ double Solver<Dim>::advance() {
     // the kicked velocities and densities are the particles' now
     std::swap(p_.v, v_half_);
     std::swap(p_.rho, rho_half_);
-    const double a2 = kick.a2, v2 = kick.v2;
-    const bool bad = kick.bad;
-    a2_max_ = a2;
-    v2_max_ = v2;
+    a2_max_ = kick.a2;
+    v2_max_ = kick.v2;
     extremes_valid_ = true;
-    if (bad) check();
+    if (kick.bad) check();
     if (hook_) {
         StepContext<Dim> ctx{p_, pairs_, kernel_, mat_, setup_.spacing, time_, step_};
         hook_->end_of_step(ctx, dt);
