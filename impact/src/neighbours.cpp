@@ -303,8 +303,8 @@ void CellList<Dim>::pairs_from(const CandidateList& cand, const std::vector<Vec>
     const std::size_t total = cand.offset[n];
     out.offset.resize(n + 1);
     out.offset[0] = 0;
-    // Room for every candidate: the first thread writes its rows straight into the pair list,
-    // which then never moves (no copy on growth); the size is cut to the pairs at the end.
+    // Room for every candidate: the first two threads write their rows straight into the pair
+    // list, which then never moves (no copy on growth); the size is cut to offset[n] at the end.
     resize_buffer(out.j, total);
     resize_buffer(out.dx, total);
     resize_buffer(out.r, total);
@@ -323,10 +323,9 @@ void CellList<Dim>::pairs_from(const CandidateList& cand, const std::vector<Vec>
 #pragma omp parallel num_threads(threads)
     {
         const int t = omp_get_thread_num(), team = omp_get_num_threads();
-        // a smaller team than asked for (nested): the even split of split_even
+        // a smaller team than asked for (nested) gets an even split (thread_share)
         const bool planned = team == threads;
-        const std::size_t lo = planned ? split[t] : n * t / team;
-        const std::size_t hi = planned ? split[t + 1] : n * (t + 1) / team;
+        const auto [lo, hi] = thread_share(split, n);
         if (t == 0) team_size = team;
         ThreadScratch& buf = scratch_[t];
         // Where the rows go. Alone, a thread writes them from slot 0 on. In a team, the first
